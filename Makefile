@@ -7,7 +7,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: report test lint bench bench-workflow bench-identification baselines clean-results
+.PHONY: report test test-slurm lint bench bench-workflow bench-identification baselines clean-results
 
 $(STAMP): pyproject.toml requirements.lock
 	$(PYTHON) -m venv $(VENV)
@@ -25,6 +25,11 @@ baselines: $(STAMP)
 test: $(STAMP)
 	$(BIN)/ruff check .
 	$(BIN)/pytest
+
+# The workflow on a single-node Slurm cluster started on this machine (root; installs
+# Debian's slurm-wlm and munge if missing) against a local run: identical tables.
+test-slurm: $(STAMP)
+	PYTHON=$(abspath $(BIN))/python tests/slurm/run.sh
 
 lint: $(STAMP)
 	$(BIN)/ruff check .

@@ -3,8 +3,9 @@
 Makes one synthetic log (paper250 at 50 m/s, 200 Hz, the workflow's settings),
 then times, separately: reading the log, the modal fit (window, matrix pencil,
 amplitudes), the whole analysis (the fit, the reconstruction, the cross points
-with their animated centrodes and the 40-replicate bootstrap of every
-number), and writing the tables and figures. Run: ``python
+with their animated centrodes, the 40-replicate bootstrap of every number and
+the refit of each mode from later on for the window part of the uncertainty),
+and writing the tables and figures. Run: ``python
 benchmarks/bench_identification.py`` (``OPENBLAS_NUM_THREADS=1`` for the cost
 on one core).
 """
@@ -55,7 +56,7 @@ def main() -> None:
     print(f"log: {samples} samples, {log.time[-1] - log.time[0]:.3g} s at {log.rate:.0f} Hz")
     print(f"read and check the log:              {read * 1e3:7.1f} ms")
     print(f"modal fit (window, pencil, amplitudes): {fit * 1e3:5.1f} ms")
-    print(f"identification (fit, shapes, cross points, bootstrap): {whole:.3f} s (target < 1 s)")
+    print(f"identification (fit, shapes, cross points, bootstrap, refits): {whole:.3f} s")
     print(f"tables and figures:                  {write:7.2f} s")
 
 

@@ -3,8 +3,11 @@
 #   python -m mozzi.stages calibrate params/paper250.yaml config/calibration.yaml \
 #     results/calibration --speeds 5 50 0.1
 # Training targets: the mode statements of section 2 (paper/published_modes.csv)
-# and the top-view cross points of sections 4.1 and 5.1. The front-view cross
-# points (sections 4.2 and 5.2) are held out: never in the residual, only reported.
+# and the top-view cross points of sections 4.1 and 5.1, with the screw-axis line
+# through them (tilt and road crossing). The front-view cross points (sections 4.2
+# and 5.2) are held out: never in the residual, only reported.
+# Inertia is given in physical quantities: the whole vehicle's radii of gyration
+# (Cossalter's ranges) and the wheels' spin inertia ratios I / (m r^2).
 
 # Speed grid (m/s) of the modal sweep (mozzi.modes.sweep.sweep_modes, the naming the
 # report uses): start, stop (inclusive), step. 2.5 m/s names the modes as the
@@ -87,22 +90,25 @@ parameters:
     upper: 200000.0
     scale: linear
     bound_source: "Cossalter tyre radial stiffness 100-200 kN/m (SEL2004 rear 141 kN/m)"
-  - name: front_wheel.spin_inertia
-    lower: 0.25
-    upper: 0.55
+  - name: front_wheel.spin_inertia_ratio
+    lower: 0.40
+    upper: 0.62
     scale: linear
     bound_source: >-
-      I / (m r^2) 0.33-0.73 with this set's 9 kg front wheel at 0.29 m (m r^2 = 0.757 kg m^2);
-      SEL2004 0.51 (0.484 kg m^2, 11.9 kg), a thin ring 1 (engineering bound); the diametral
-      inertia moves in proportion; sets the gyroscopic steer-roll coupling of the high-speed
-      weave
-  - name: rear_wheel.spin_inertia
-    lower: 0.38
-    upper: 0.84
+      spin inertia over m r^2 (r the rolling radius): cast motorcycle wheels with their tyres,
+      SEL2004's measured GSX-R1000 wheels 0.51 (front, 0.484 kg m^2, 11.9 kg, 0.282 m) and
+      0.49 (rear); range 0.40-0.62 about them: tyre near the rolling radius, rim at about
+      0.75 r, hub and discs near the axle (a uniform disc is 0.5, a thin ring 1); the spoked
+      benchmark-bicycle wheels (Meijaard et al. 2007: 0.67 and 0.76) are ring-like and above;
+      the diametral inertia moves in proportion; sets the gyroscopic steer-roll coupling of the
+      high-speed weave
+  - name: rear_wheel.spin_inertia_ratio
+    lower: 0.40
+    upper: 0.62
     scale: linear
     bound_source: >-
-      I / (m r^2) 0.33-0.73 with this set's 12 kg rear wheel at 0.31 m (1.153 kg m^2); SEL2004
-      0.49 (0.638 kg m^2, 14.7 kg); the diametral inertia moves in proportion
+      as the front wheel: SEL2004 rear 0.49 (0.638 kg m^2, 14.7 kg, 0.297 m); range 0.40-0.62
+      for cast wheels with tyres; the diametral inertia moves in proportion
   - name: chassis.parts.main_frame.inertia.xz
     lower: -3.7
     upper: 1.0
@@ -111,18 +117,47 @@ parameters:
       SEL2004 main-frame |Ixz| 3.691 kg m^2 (MotorcycleLib/EoM_samples) as the largest
       magnitude, SAE sign negative for a low-forward engine; small positive values allowed
       for a rear-heavy frame (engineering bound)
-  - name: chassis.parts.main_frame.inertia.xx
-    lower: 5.0
-    upper: 10.0
+  # Whole vehicle (vehicle and rider) radii of gyration about the total centre of mass,
+  # sqrt(I / m) (mozzi.derived.radii_of_gyration); the main frame's inertia is re-solved to
+  # reach them (mozzi.calibration.overlay.radii_overlay), the centre of mass stays the
+  # paper's. The pitch radius (Cossalter 0.45-0.55 m) is not free: the main frame keeps the
+  # vertical share of its roll inertia, which fixes its Iyy and keeps every (roll, yaw)
+  # point a valid frame; the pitch radius is a checked result (docs/calibration.md).
+  # vehicle.pitch_radius_of_gyration may be freed as well (same bounds). A combination no valid main frame reaches (triangle inequality, positive
+  # definiteness) is rejected with the reason and the fit treats it as a failed point.
+  # Start: the base set (rider 75 kg, upper body 0.30 m above the saddle) has a roll radius
+  # of 0.356 m, and no main frame brings it into Cossalter's range with that rider (the
+  # rider's parts and the other bodies alone give 0.31 m), so the fit starts from a valid
+  # point of the box (rider parameters below).
+  - name: vehicle.roll_radius_of_gyration
+    lower: 0.18
+    upper: 0.28
     scale: linear
+    start: 0.275
+    start_source: >-
+      a valid start: 0.005 m inside the upper bound, the main frame's own roll inertia
+      then 2.4 kg m^2 with the rider's start values
     bound_source: >-
-      lower: triangle inequality of this frame's Iyy 19 and Izz 14 kg m^2 (Ixx >= Iyy - Izz);
-      upper: SEL2004 main frame with rider's lower body 11.085 kg m^2 scaled by mass
-      (119/165) and wheelbase squared is 7.3, allowed up to 10 (engineering bound)
+      Cossalter, Motorcycle Dynamics (2nd ed.), typical radius of gyration of motorcycle and
+      rider about the roll axis through their centre of mass, 0.18-0.28 m
+  - name: vehicle.yaw_radius_of_gyration
+    lower: 0.41
+    upper: 0.52
+    scale: linear
+    start: 0.42
+    start_source: >-
+      a valid start in Cossalter's range, near the base set's 0.410 m
+    bound_source: >-
+      Cossalter, Motorcycle Dynamics (2nd ed.), typical yaw radius of gyration of motorcycle
+      and rider, 0.41-0.52 m
   - name: rider.mass
     lower: 60.0
     upper: 85.0
     scale: linear
+    start: 62.0
+    start_source: >-
+      a valid start: with the base 75 kg rider no main frame gives a roll radius of gyration
+      in Cossalter's range (see the radii of gyration)
     bound_source: >-
       the paper gives no rider mass (rider inertia from Zatsiorsky-de Leva only); adult male
       test rider 60-85 kg (base 75 kg); both rider parts scale with the de Leva fractions and
@@ -132,6 +167,8 @@ parameters:
     lower: 0.22
     upper: 0.32
     scale: linear
+    start: 0.23
+    start_source: "a valid start, as the rider mass"
     bound_source: >-
       upper-body (head, trunk, arms) centre of mass above the paper's saddle point: SEL2004
       0.296 m above its seat point; base 0.30 m; lower limit 0.22 m an engineering bound
@@ -256,7 +293,7 @@ targets:
     file: paper/published_crosspoints.csv
     train_views: [top]
     holdout_views: [front]
-    scale_m: 0.05
+    scale_m: 0.02
     # Residual w L atan(error / L) / scale_m: linear for small errors, bounded when
     # a cross point runs off to infinity (screw axis parallel to the plane).
     saturation_length_m: 0.25
@@ -272,6 +309,18 @@ targets:
       scale: 0.1
       weight: 1.0
       saturation_length: 1.0
+    # The screw-axis line through the three top-view planes (saddle 0.8 m, centre of mass
+    # 0.58 m, road) per mode and speed: its tilt from the vertical atan(dx/dh) and its
+    # road crossing x (mozzi.calibration.settings.crosspoint_axis). The front-view cross
+    # points hang on that line (z = (x_plane - x_road) / tan(tilt)), so the line is fitted
+    # and not only the points; the front views themselves stay held out.
+    axis:
+      modes: [weave, wobble]
+      tilt_scale_deg: 2.0
+      road_scale_m: 0.015
+      weight: 1.0
+      tilt_saturation_deg: 20.0
+      road_saturation_m: 0.25
 
 # One-parameter scans over the whole bound range at the calibrated set (report
 # section 6): which mode is unstable at low speed is set by the camber twisting
@@ -280,7 +329,8 @@ scans:
   - {parameter: tyres.front.aligning.camber_twist, points: 9}
   - {parameter: tyres.rear.lateral.pKy1, points: 7}
   - {parameter: tyres.rear.lateral_relaxation_length, points: 7}
-  - {parameter: front_wheel.spin_inertia, points: 7}
+  - {parameter: front_wheel.spin_inertia_ratio, points: 7}
+  - {parameter: vehicle.roll_radius_of_gyration, points: 7}
 
 optimiser:
   method: trf

@@ -58,10 +58,11 @@ report:
 # Identification of weave and wobble from IMU logs, the paper's time-domain route
 # (docs/imu-log-format.md): synthetic logs of `set` made by the nonlinear model
 # after a steering-torque pulse at each speed, identified by the matrix pencil
-# and compared with the eigenvector route (results/<set>/identification/;
-# `snakemake identification`). `set: null`: paper250_calibrated when the
-# calibration is enabled, else paper_set. `enabled: false` (or no
-# `identification` key) leaves it out.
+# and compared with the eigenvector route (results/<set>/identification/,
+# shown in the report's section on it; `snakemake identification` builds it
+# alone). `set: null`: paper250_calibrated when the calibration is enabled,
+# else paper_set. `enabled: false` (or no `identification` key) leaves it and
+# its report section out.
 identification:
   enabled: true
   set: null
@@ -85,6 +86,12 @@ identification:
     acc_mps2: 0.1
   seed: 0
   bootstrap_replicates: 40
+
+# Parameter studies (config/studies/<name>.yaml, docs/studies.md): the report's set
+# with its measured inputs spread at their measurement uncertainty, sampled and
+# evaluated in batches; results/studies/<name>/ and a section of the report.
+# `snakemake studies` builds them alone; [] leaves them out.
+studies: [paper250_measurement]
 
 # Validation against the benchmark bicycle (MPRS2007 Table 2), or null to skip.
 benchmark:

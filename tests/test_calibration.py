@@ -180,7 +180,10 @@ def test_missing_data_file_names_settings_field_and_path(
 def test_overlay_file_is_valid(tmp_path: Path, settings: CalibrationSettings) -> None:
     specs = settings.parameters
     base = mozzi.load_parameters(BASE)
-    values = np.array([0.5 * (s.lower + s.upper) for s in specs])
+    # mid-bounds, except where the settings give a start (the rider and the radii of
+    # gyration: much of their box holds no valid main frame)
+    values = np.array([s.start if s.start is not None else 0.5 * (s.lower + s.upper)
+                       for s in specs])  # fmt: skip
     path = write_overlay(tmp_path / "paper250_calibrated.yaml", values, values, specs,
                              base, SETTINGS)  # fmt: skip
     content = yaml.safe_load(path.read_text())
@@ -539,8 +542,8 @@ def test_grid_check_asks_the_fit_grid_for_the_difference() -> None:
 #: Costs of the full calibration on the development machine. The least squares is
 #: sensitive to rounding (a change in the last bit of one residual moved its optimum
 #: from cost 37.51 to 38.78), so another BLAS or CPU may land elsewhere: 0.1 %.
-FULL_COST_LEAST_SQUARES = 37.512
-FULL_COST_FINAL = 43.435
+FULL_COST_LEAST_SQUARES = 171.036
+FULL_COST_FINAL = 207.840
 COST_TOLERANCE = 1e-3
 
 
@@ -581,3 +584,90 @@ def test_full_calibration_meets_every_statement_with_its_margin(
     written = write_paper_comparison(sweep, tmp_path / "paper_comparison.csv", PUBLISHED)
     paper = pd.read_csv(written).set_index("id")
     assert paper["met"].all() and list(paper.index) == ids[: len(paper)]
+
+
+def test_axis_targets_from_the_paper_top_views(settings: CalibrationSettings) -> None:
+    # Section 4.1 top views of the weave: the line through the three planes tilts
+    # 4.6 deg at 30 m/s and 2.6 deg at 50 m/s (dx/dh 0.081 and 0.045), and it predicts
+    # the held-out section-4.2 front view on the saddle plane (x = 0.25 m).
+    axis = {t.key: t for t in settings.train() if t.kind == "axis"}
+    assert len(axis) == 12
+    assert axis["weave/top/tilt/30"].value == pytest.approx(4.6, abs=0.1)
+    assert axis["weave/top/tilt/50"].value == pytest.approx(2.6, abs=0.1)
+    assert axis["weave/top/tilt/10"].value == pytest.approx(21.6, abs=0.2)
+    published = pd.read_csv(ROOT / "paper" / "published_crosspoints.csv")
+    rows = published[(published["mode"] == "weave") & (published["view"] == "front")
+                     & (published["plane"] == "saddle")]  # fmt: skip
+    front = rows.set_index("speed_mps")["value_m"]
+    for speed in (10.0, 30.0, 50.0):
+        tilt = math.radians(axis[f"weave/top/tilt/{speed:g}"].value)
+        road = axis[f"weave/top/road_x/{speed:g}"].value
+        predicted = -(0.25 - road) / math.tan(tilt)
+        # 5.5 % at 50 m/s, where the line is 2.6 deg from vertical and the paper's
+        # 3-digit top views move the front view by centimetres
+        assert predicted == pytest.approx(front[speed], rel=0.06)
+
+
+def test_radii_of_gyration_reached_by_the_main_frame() -> None:
+    from mozzi.calibration.overlay import RADII_OF_GYRATION
+    from mozzi.derived import derived_quantities
+
+    base = mozzi.load_parameters(BASE)
+    specs = [
+        ParameterSpec(RIDER_MASS, 60, 85, bound_source="t"),
+        ParameterSpec(RIDER_HEIGHT, 0.22, 0.32, bound_source="t"),
+        ParameterSpec("vehicle.roll_radius_of_gyration", 0.18, 0.28, bound_source="t"),
+        ParameterSpec("vehicle.yaw_radius_of_gyration", 0.41, 0.52, bound_source="t"),
+    ]
+    assert {s.name for s in specs[2:]} <= set(RADII_OF_GYRATION)
+    p = mozzi.load_parameters(BASE, overlay_for([62.0, 0.23, 0.27, 0.45], specs, base))
+    d0, d1 = derived_quantities(base), derived_quantities(p)
+    assert d1.roll_radius_of_gyration == pytest.approx(0.27, abs=1e-12)
+    assert d1.yaw_radius_of_gyration == pytest.approx(0.45, abs=1e-12)
+    assert d1.centre_of_mass == pytest.approx(d0.centre_of_mass, abs=1e-9)
+    assert d1.total_mass == pytest.approx(d0.total_mass)
+    # pitch not asked: the frame keeps the vertical share of its roll inertia
+    # (base frame Ixx 7, Iyy 19, Izz 14: int(z^2) = 6 of 7), so Iyy = Izz + (12/7 - 1) Ixx
+    frame = p.chassis_parts["main_frame"].inertia
+    assert frame.yy == pytest.approx(frame.zz + 5.0 / 7.0 * frame.xx)
+    assert frame.xz == base.chassis_parts["main_frame"].inertia.xz
+
+
+def test_unreachable_radius_of_gyration_is_a_clear_error() -> None:
+    base = mozzi.load_parameters(BASE)
+    # the base rider (75 kg, 0.30 m above the saddle) alone gives more than 0.28 m of roll
+    specs = [ParameterSpec("vehicle.roll_radius_of_gyration", 0.18, 0.28, bound_source="t")]
+    with pytest.raises(ParameterError, match="roll_radius_of_gyration 0.28 m.*cannot be "
+                       "reached with valid bodies.*main frame would need Ixx -"):  # fmt: skip
+        overlay_for([0.28], specs, base)
+
+
+def test_spin_inertia_ratio_sets_the_spin_inertia() -> None:
+    base = mozzi.load_parameters(BASE)
+    specs = [ParameterSpec("rear_wheel.spin_inertia_ratio", 0.4, 0.62, bound_source="t")]
+    wheel = mozzi.load_parameters(BASE, overlay_for([0.5], specs, base)).rear_wheel
+    assert wheel.spin_inertia == pytest.approx(0.5 * 12.0 * 0.31**2)
+    assert wheel.diametral_inertia / wheel.spin_inertia == pytest.approx(0.3 / 0.5)
+    assert initial_values({}, specs, base)[0] == pytest.approx(0.5 / (12.0 * 0.31**2))
+
+
+def test_start_needs_a_reason(tmp_path: Path) -> None:
+    cfg = yaml.safe_load(SETTINGS.read_text())
+    cfg["parameters"][0]["start"] = cfg["parameters"][0]["lower"]
+    cfg["parameters"][0].pop("start_source", None)
+    path = tmp_path / "calibration.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    with pytest.raises(ValueError, match="start_source"):
+        load_settings(path)
+
+
+def test_sensitivity_heatmap_keeps_metres_only() -> None:
+    from mozzi.figures.calibration import sensitivity_grid
+
+    rows = [
+        {"target": t, "role": "train", "parameter": "p", "normalised_m": v}
+        for t, v in (("weave/top/saddle/30", 0.1), ("weave/top/slope/30", 0.2),
+                     ("weave/top/tilt/30", 30.0), ("weave/top/road_x/30", 0.05))
+    ]  # fmt: skip
+    grid, roles = sensitivity_grid(pd.DataFrame(rows), ["p"])
+    assert list(grid.index) == ["weave/top/saddle/30", "weave/top/slope/30"]

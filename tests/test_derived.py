@@ -124,3 +124,31 @@ def test_side_view_figure() -> None:
         "contact points",
     ):
         assert label in labels
+
+
+def test_radii_of_gyration_by_hand() -> None:
+    from mozzi.derived import radii_of_gyration
+    from mozzi.inertia import Inertia, RigidBody, combine_bodies
+
+    # Two 1 kg points 1 m apart vertically; by hand, about the
+    # common centre (z = 0) the points sit 0.5 m away: Ixx = Iyy = 2 x 0.5^2 = 0.5, Izz = 0.
+    zero = Inertia(0.0, 0.0, 0.0, 0.0)
+    pair = combine_bodies([RigidBody(1.0, (0.0, -0.5), zero), RigidBody(1.0, (0.0, 0.5), zero)])
+    radii = radii_of_gyration(pair)
+    assert radii["roll"] == pytest.approx(0.5) and radii["pitch"] == pytest.approx(0.5)
+    assert radii["yaw"] == pytest.approx(0.0)
+
+
+def test_whole_vehicle_radii_of_gyration_reported() -> None:
+    from mozzi.derived import RADIUS_OF_GYRATION_RANGES
+
+    _, d = _derived("paper250")
+    assert d.roll_radius_of_gyration == pytest.approx(math.sqrt(d.inertia.xx / d.total_mass))
+    assert d.pitch_radius_of_gyration == pytest.approx(math.sqrt(d.inertia.yy / d.total_mass))
+    assert d.yaw_radius_of_gyration == pytest.approx(math.sqrt(d.inertia.zz / d.total_mass))
+    # the base set's rider (75 kg, 0.30 m above the saddle) puts its roll radius above
+    # Cossalter's range for motorcycle and rider
+    assert d.roll_radius_of_gyration > RADIUS_OF_GYRATION_RANGES["roll"][1]
+    rows = {r[0]: r for r in quantity_rows(d)}
+    assert "0.18-0.28 m: Cossalter" in rows["roll_radius_of_gyration"][3]
+    assert "0.41-0.52 m" in rows["yaw_radius_of_gyration"][3]

@@ -31,7 +31,12 @@ import mozzi
 from mozzi.centrodes import analyse_modes, crosspoints_table
 from mozzi.identification.comparison import compare_routes
 from mozzi.identification.imu_log import ImuLog, LogError, read_imu_log, write_imu_log
-from mozzi.identification.log_analysis import AnalysisOptions, analyse_log
+from mozzi.identification.log_analysis import (
+    AnalysisOptions,
+    analyse_log,
+    later_start,
+    window_change,
+)
 from mozzi.identification.modal_fit import modal_fit
 from mozzi.identification.mounting import geometry_from_parameters, with_imu
 from mozzi.identification.pencil import pencil_poles
@@ -68,15 +73,15 @@ COVERAGE_K = 3.0
 #: uncertainty 0.5 % in frequency), 0.48 % and 0.59 % low with the two IMUs; the top-view
 #: cross points on the road plane, 0.025 m at most (sel2004's wobble at 10 m/s).
 SHORTFALLS: dict[tuple[str, str, str, float, str], str] = {}
-#: Differences the uncertainty (noise and trim pitch) does not cover: the linear fit of
-#: the nonlinear response of lightly damped or growing modes. All are far inside the
-#: targets: frequency 0.08-0.13 %, damping ratio below 0.002.
+#: Differences the uncertainty (noise, trim pitch and window) does not cover: the wobble of
+#: paper250 at 10 m/s (unstable, growing) and 30 m/s (zeta 0.003), both its frequencies
+#: 0.08-0.12 % low, far inside the targets. (The window part, the change when each mode is
+#: fitted from where its amplitude has halved, covers what the bootstrap alone left out on
+#: sel2004's weave at 10 m/s: +0.11 % in frequency, 12 u of the noise part.)
 NOT_COVERED: dict[tuple[str, str, float, str], str] = {
     ("paper250", "wobble", 10.0, "frequency_hz"): "-0.12 %, 10-12 u (unstable, growing)",
     ("paper250", "wobble", 10.0, "damping_ratio"): "+0.0004, 3.6 u",
-    ("paper250", "wobble", 30.0, "frequency_hz"): "-0.08 %, 9-14 u (zeta 0.003)",
-    ("sel2004", "weave", 10.0, "frequency_hz"): "+0.11 %, 12 u (unstable, growing)",
-    ("sel2004", "weave", 10.0, "damping_ratio"): "-0.0021, 25 u",
+    ("paper250", "wobble", 30.0, "frequency_hz"): "-0.08 %, 6.5-14 u (zeta 0.003)",
 }
 
 
@@ -274,6 +279,32 @@ def test_each_reconstruction_step_matters(models, responses, eigen) -> None:  # 
             assert wrong > 10 * right
 
 
+def test_window_part_of_the_uncertainty_is_what_the_model_leaves_out(models) -> None:  # noqa: ANN001
+    """Fitted from later on, the modes of a noise-free response in the linear range do not
+    move (the window part vanishes); those of the workflow's pulse, whose response is not
+    linear in its amplitude, do: the window part is that nonlinearity, not the noise."""
+    nm = models["sel2004"]
+    geo = _geometry("sel2004", models, SETTINGS.imu)
+    clean = replace(SETTINGS, errors=SensorErrors(0, 0, 0, 0), steer_noise=0.0)
+    small = replace(clean, max_steer=0.003, pulse_amplitude=4.0)
+    parts = {}
+    for label, settings in (("linear", small), ("workflow", clean)):
+        log = recorded_log(pulse_response(nm, 10.0, settings), settings).log
+        fit = modal_fit(log)
+        pitch = trim_pitch(log, geo.gravity, fit.data.window.steady_stop)
+        for name in fit.modes:  # halved amplitude, at least 0.1 s, 1 s of log left
+            shift = later_start(fit, name, AnalysisOptions())
+            sigma = abs(fit.modes[name].pole.real)
+            room = fit.data.time[-1] - 1.0
+            assert shift == pytest.approx(max(0.1, min(np.log(2.0) / sigma, room)))
+        parts[label] = window_change(log, fit, 10.0, geo, pitch, AnalysisOptions())
+    # achieved, weave at 10 m/s: frequency 1.2e-5 Hz and tilt 0.0039 deg (linear range),
+    # 2.2e-4 Hz and 0.59 deg (the workflow's 17.8 N m pulse)
+    for key, linear in ((("weave", "frequency_hz"), 5e-5), (("weave", "axis_tilt_deg"), 0.02)):
+        assert parts["linear"][key] < linear
+        assert parts["workflow"][key] > 10 * parts["linear"][key]
+
+
 # ------------------------------------------------------------------ against the eigenvectors
 
 
@@ -328,8 +359,8 @@ def test_uncertainty_covers_the_difference(comparisons) -> None:  # noqa: ANN001
                 uncovered.append((r.set, r.imu, r.mode, r.eigen_speed_mps, r.quantity, r.sigmas))
     assert not uncovered
     assert np.all(top["uncertainty"] > 0)
-    # achieved: 89 of 96 within three standard uncertainties (the 7 outside are those of
-    # NOT_COVERED), 86 within two, 54 within one
+    # achieved: 91 of 96 within three standard uncertainties (the 5 outside are those of
+    # NOT_COVERED)
     assert np.mean(top["sigmas"] <= COVERAGE_K) >= 0.9
 
 
@@ -504,7 +535,9 @@ def test_results_read_like_the_eigenvector_route(models, responses, eigen, tmp_p
     ours = pd.read_csv(tmp_path / "out" / "crosspoints.csv")
     theirs = eigen["sel2004"][1]
     assert list(ours.columns[: len(theirs.columns)]) == list(theirs.columns)
-    assert list(ours.columns[-3:]) == ["value_std_m", "value_std_noise_m", "value_std_pitch_m"]
+    assert list(ours.columns[-4:]) == [
+        "value_std_m", "value_std_noise_m", "value_std_pitch_m", "value_std_window_m"
+    ]  # fmt: skip
     merged = ours.merge(theirs, on=["mode", "view", "plane", "speed_mps"], suffixes=("", "_eigen"))
     top = merged[merged["view"] == "top"]
     assert np.all(np.abs(top["value_m"] - top["value_m_eigen"]) < CROSSPOINT_ATOL)

@@ -336,3 +336,28 @@ def test_missing_file_and_bad_yaml(tmp_path: Path) -> None:
     bad.write_text("name: [unclosed\n")
     with pytest.raises(ParameterError, match="not valid YAML"):
         load_parameters(bad)
+
+
+def test_wheel_mass_inside_its_radius(tmp_path: Path) -> None:
+    # sel2004 rear wheel: 14.7 kg at 0.297 m, m r^2 = 1.297 kg m^2; 1.4 is more than a ring.
+    content = _content("sel2004")
+    content["rear_wheel"]["spin_inertia"]["value"] = 1.4
+    content["rear_wheel"]["diametral_inertia"]["value"] = 0.9
+    text = _errors(tmp_path, content)
+    assert "rear_wheel.spin_inertia: I / (m r^2) = 1.08 > 1" in text
+
+
+def test_wheel_wider_than_its_diameter_rejected(tmp_path: Path) -> None:
+    content = _content("sel2004")
+    content["front_wheel"]["diametral_inertia"]["value"] = 0.6  # spin 0.484
+    text = _errors(tmp_path, content)
+    assert "front_wheel.diametral_inertia: 0.6 > spin inertia 0.484" in text
+
+
+@pytest.mark.parametrize("name", SETS)
+def test_every_wheel_of_the_sets_is_a_wheel(name: str) -> None:
+    params = load_parameters(PARAMS / f"{name}.yaml")
+    for wheel in (params.front_wheel, params.rear_wheel):
+        ratio = wheel.spin_inertia / (wheel.mass * wheel.centre[1] ** 2)
+        assert 0.3 < ratio <= 1.0
+        assert wheel.spin_inertia / 2 <= wheel.diametral_inertia <= wheel.spin_inertia

@@ -85,6 +85,7 @@ EXPECTED_TABLES: tuple[str, ...] = (
     "front-view-conditioning-table",
     "crosspoint-table-weave",
     "crosspoint-table-wobble",
+    "identification-30mps",
     "variant-crosspoint-table",
     "variant-mode-table",
     "calibration-parameter-table",
@@ -206,6 +207,7 @@ def test_pdf_text(report_dir: Path) -> None:
         "Weave analysis (paper section 4)",
         "Wobble (paper section 5)",
         "Variant study",
+        "Weave and wobble identified from IMU logs",
         "Parameters of",
         "Validation against the benchmark bicycle",
         "Calibration of paper250",
@@ -374,3 +376,36 @@ def test_unknown_report_set_stops_before_any_job(tmp_path: Path) -> None:
     assert done.returncode != 0
     assert "report.set: 'no_such_set' is not an analysed set" in done.stdout + done.stderr
     assert not (tmp_path / "results").exists()
+
+
+@slow
+def test_identification_section_shows_both_routes_of_the_set_files(
+    small_workflow: Path, report_dir: Path
+) -> None:
+    """Per speed: both routes side by side as in comparison.csv, rows beyond a target or
+    beyond three standard uncertainties shaded, and the figure of the log with its fit."""
+    text = (report_dir / "report.html").read_text()
+    folder = small_workflow / "results" / headline_set(small_workflow) / "identification"
+    comparison = pd.read_csv(folder / "comparison.csv")
+    limits = {"damping_ratio": 0.02, "axis_tilt_deg": 2.0, "crosspoint_top_saddle_m": 0.03,
+              "crosspoint_top_com_m": 0.03, "crosspoint_top_road_m": 0.03}  # fmt: skip
+    body = re.search(r'<table id="identification-30mps".*?<tbody>(.*?)</tbody>', text, re.S)
+    rows = re.findall(r"<tr([^>]*)>(.*?)</tr>", body.group(1))
+    assert len(rows) == 12  # weave and wobble, six quantities each
+    shown = comparison[comparison["speed_mps"] == 30.0].set_index(["mode", "quantity"])
+    labels = {"frequency (Hz)": "frequency_hz", "damping ratio": "damping_ratio",
+              "screw-axis tilt (deg)": "axis_tilt_deg",
+              "top view, saddle plane (m)": "crosspoint_top_saddle_m",
+              "top view, centre-of-mass plane (m)": "crosspoint_top_com_m",
+              "top view, road plane (m)": "crosspoint_top_road_m"}  # fmt: skip
+    for attributes, cells in rows:
+        mode, label, ours, u, theirs, *_ = re.findall(r"<td>(.*?)</td>", cells)
+        row = shown.loc[(mode, labels[label])]
+        assert float(ours) == pytest.approx(row["identified"], rel=1e-3)
+        assert float(u) == pytest.approx(row["uncertainty"], rel=1e-3)
+        assert float(theirs) == pytest.approx(row["eigenvector"], rel=1e-3)
+        limit = limits.get(labels[label], 0.01 * abs(row["eigenvector"]))
+        missed = abs(row["difference"]) > limit or abs(row["difference"]) > 3 * row["uncertainty"]
+        assert ("deviation" in attributes) == missed, (mode, label)
+    figure = re.search(r'<img src="([^"]*log_fit_imu_log_30mps\.png)"', text)
+    assert figure and (report_dir / figure.group(1)).is_file()

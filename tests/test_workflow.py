@@ -149,6 +149,8 @@ def test_calibration_settings_edit_reruns_only_the_calibration_chain(
         "linearise": 1,
         "modes": 1,
         "screw": 1,
+        "synthetic_logs": 1,
+        "identify": 1,
         "compare": 1,
         "report": 1,
         "all": 1,

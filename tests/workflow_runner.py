@@ -53,6 +53,12 @@ SMALL_CONFIG: dict[str, object] = {
         "repair": False,
         "in_comparison": True,
     },
+    # One synthetic IMU log (30 m/s) and a short bootstrap, so that the identification's
+    # rules and report section run; the workflow's own makes three (config/config.yaml).
+    "identification": {"enabled": True, "speeds": [30.0], "bootstrap_replicates": 10},
+    # The small study config/studies/smoke.yaml (8 samples of paper250 in 2 batches), so
+    # that the study rules and report section run; the workflow's own has 256 samples.
+    "studies": ["smoke"],
 }
 
 
@@ -118,8 +124,12 @@ def small_run(make_dir: object) -> Path:
 
 
 #: Results left out of the baselines: the calibration's outputs (a two-step fit
-#: on the small configuration, which proves nothing) and the set it writes.
-NOT_IN_BASELINES: tuple[str, ...] = ("calibration", "paper250_calibrated", "report")
+#: on the small configuration, which proves nothing) and the set it writes; the
+#: small study (8 samples: its quantiles prove nothing; tests/test_studies.py checks
+#: the study's tables and their reproducibility).
+NOT_IN_BASELINES: tuple[str, ...] = (
+    "calibration", "paper250_calibrated", "report", "studies"
+)
 #: Every THIN-th sample of a centrode's data (plus the last) is kept in the baselines;
 #: the cross points are kept whole.
 THIN = 20

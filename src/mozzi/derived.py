@@ -14,9 +14,26 @@ from dataclasses import dataclass, fields
 from mozzi.inertia import Inertia, RigidBody, combine_bodies
 from mozzi.parameters import Parameters, Wheel
 
-__all__ = ["DerivedQuantities", "derived_quantities", "quantity_rows", "QUANTITY_INFO"]
+__all__ = [
+    "DerivedQuantities",
+    "derived_quantities",
+    "quantity_rows",
+    "QUANTITY_INFO",
+    "RADIUS_OF_GYRATION_RANGES",
+    "radii_of_gyration",
+    "vehicle_bodies",
+]
 
 Point = tuple[float, float]
+
+#: Typical radii of gyration (m) of motorcycle and rider about their centre of mass,
+#: roll (x), pitch (y) and yaw (z): Cossalter, Motorcycle Dynamics, 2nd ed. (typical
+#: ranges of the mass properties).
+RADIUS_OF_GYRATION_RANGES: dict[str, tuple[float, float]] = {
+    "roll": (0.18, 0.28),
+    "pitch": (0.45, 0.55),
+    "yaw": (0.41, 0.52),
+}
 
 
 @dataclass(frozen=True)
@@ -45,6 +62,9 @@ class DerivedQuantities:
     inertia: Inertia
     front_assembly_mass: float
     front_assembly_centre_of_mass: Point
+    roll_radius_of_gyration: float
+    pitch_radius_of_gyration: float
+    yaw_radius_of_gyration: float
 
 
 #: Unit and description of every quantity (and of the components of points/inertia).
@@ -80,6 +100,16 @@ QUANTITY_INFO: dict[str, tuple[str, str]] = {
     ),
     "front_assembly_mass": ("kg", "steered mass: upper fork, lower fork and front wheel"),
     "front_assembly_centre_of_mass": ("m", "centre of mass of the steered assembly"),
+    **{
+        f"{axis}_radius_of_gyration": (
+            "m",
+            f"{axis} radius of gyration of vehicle and rider about their centre of mass, "
+            f"sqrt(I_{comp} / m) (typical {lo:g}-{hi:g} m: Cossalter, Motorcycle Dynamics)",
+        )
+        for (axis, (lo, hi)), comp in zip(
+            RADIUS_OF_GYRATION_RANGES.items(), ("xx", "yy", "zz"), strict=True
+        )
+    },
 }
 
 
@@ -96,6 +126,34 @@ def _steering_axis(params: Parameters) -> tuple[Point, Point, Point]:
     return ground, (math.sin(eps), math.cos(eps)), (math.cos(eps), -math.sin(eps))
 
 
+def vehicle_bodies(params: Parameters) -> list[RigidBody]:
+    """Every rigid body of vehicle and rider: chassis (with the rider), swingarm, wheels, fork."""
+    return [
+        params.chassis,
+        params.swingarm,
+        _wheel_body(params.rear_wheel),
+        params.upper_fork,
+        params.lower_fork,
+        _wheel_body(params.front_wheel),
+    ]
+
+
+def radii_of_gyration(whole: RigidBody) -> dict[str, float]:
+    """Roll, pitch and yaw radii of gyration (m) of a body about its centre of mass.
+
+    ``k = sqrt(I / m)`` with ``I`` the diagonal element ``xx``, ``yy``, ``zz`` of
+    the tensor about the centre of mass (SAE axes); keys as
+    :data:`RADIUS_OF_GYRATION_RANGES`.
+    """
+    if whole.mass <= 0.0:
+        raise ValueError("radius of gyration of a massless body")
+    i = whole.inertia
+    return {
+        axis: math.sqrt(comp / whole.mass)
+        for axis, comp in zip(RADIUS_OF_GYRATION_RANGES, (i.xx, i.yy, i.zz), strict=True)
+    }
+
+
 def derived_quantities(params: Parameters) -> DerivedQuantities:
     """Compute the derived quantities of a parameter set.
 
@@ -109,16 +167,9 @@ def derived_quantities(params: Parameters) -> DerivedQuantities:
     DerivedQuantities
         Masses, centres of mass, static loads and steering geometry.
     """
-    rear_wheel, front_wheel = _wheel_body(params.rear_wheel), _wheel_body(params.front_wheel)
-    bodies = [
-        params.chassis,
-        params.swingarm,
-        rear_wheel,
-        params.upper_fork,
-        params.lower_fork,
-        front_wheel,
-    ]
-    whole = combine_bodies(bodies)
+    front_wheel = _wheel_body(params.front_wheel)
+    whole = combine_bodies(vehicle_bodies(params))
+    radii = radii_of_gyration(whole)
     g = params.gravity
     rear_contact = (params.rear_wheel.centre[0], 0.0)
     front_contact = (params.front_wheel.centre[0], 0.0)
@@ -168,6 +219,9 @@ def derived_quantities(params: Parameters) -> DerivedQuantities:
         inertia=whole.inertia,
         front_assembly_mass=steered.mass,
         front_assembly_centre_of_mass=steered.centre_of_mass,
+        roll_radius_of_gyration=radii["roll"],
+        pitch_radius_of_gyration=radii["pitch"],
+        yaw_radius_of_gyration=radii["yaw"],
     )
 
 

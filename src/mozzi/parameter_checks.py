@@ -125,6 +125,34 @@ def _wheel_problems(where: str, wheel: Mapping[str, Any]) -> list[str]:
                 f"{where}.spin_inertia: violates the triangle inequality "
                 f"(spin {spin!r} > 2 x diametral {diam!r})"
             )
+        out += _wheel_shape_problems(where, mass, spin, diam, -centre[1])
+    return out
+
+
+def _wheel_shape_problems(
+    where: str, mass: float, spin: float, diam: float, radius: float
+) -> list[str]:
+    """A wheel's mass lies inside its radius and is spread more radially than axially.
+
+    With the spin axis y, ``I_spin = 2 int(x^2) dm`` and ``I_diam = int(y^2) dm +
+    I_spin / 2``: all mass within the rolling radius ``r`` gives ``I_spin <= m r^2``
+    (a thin ring at ``r`` is 1), and a wheel narrower than its diameter
+    (``int(y^2) <= int(x^2)``) gives ``I_diam <= I_spin``.
+    """
+    out = []
+    if spin <= 0.0 or diam <= 0.0 or radius <= 0.0:
+        return out
+    ratio = spin / (mass * radius**2)
+    if ratio > 1.0 + INERTIA_RTOL:
+        out.append(
+            f"{where}.spin_inertia: I / (m r^2) = {ratio:.4g} > 1 with the rolling radius "
+            f"{radius!r} m: more than a thin ring, mass outside the tyre"
+        )
+    if diam > spin * (1.0 + INERTIA_RTOL):
+        out.append(
+            f"{where}.diametral_inertia: {diam!r} > spin inertia {spin!r}: the wheel's mass "
+            "would spread further along the axle than radially"
+        )
     return out
 
 

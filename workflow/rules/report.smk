@@ -20,8 +20,12 @@ def report_inputs(wildcards):
         ]
         if CALIBRATION.get("notes"):
             files["calibration_notes"] = CALIBRATION["notes"]
+    if IDENTIFICATION_ON:
+        files["identification"] = list(IDENTIFICATION_OUTPUTS.values())
     if BENCHMARK is not None:
         files["benchmark"] = f"results/{BENCHMARK['set']}/benchmark/benchmark_validation.csv"
+    if STUDIES:
+        files["studies"] = [f for name in STUDIES for f in study_files(name)]
     return files
 
 
@@ -61,6 +65,12 @@ rule report:
             else ""
         ),
         benchmark=f"--benchmark-set {BENCHMARK['set']}" if BENCHMARK else "",
+        identification=(
+            f"--identification-set {shlex.quote(IDENTIFICATION_SET)}" if IDENTIFICATION_ON else ""
+        ),
+        studies=(
+            "--studies " + shlex.join(study_folder(name) for name in STUDIES) if STUDIES else ""
+        ),
         crosspoint_tolerance=TOLERANCES["crosspoint_m"],
         benchmark_tolerance=TOLERANCES["benchmark_relative"],
         command=shlex.quote(REBUILD_COMMAND),
@@ -74,7 +84,7 @@ rule report:
     shell:
         STAGE + " report --results results --sets {params.sets} "
         "--variants {params.variants} --paper-set {params.headline} --compared {params.compared} "
-        "{params.benchmark} {params.calibration} "
+        "{params.benchmark} {params.calibration} {params.identification} {params.studies} "
         "--param-files {params.param_files} --crosspoint-tolerance {params.crosspoint_tolerance} "
         "--benchmark-tolerance {params.benchmark_tolerance} "
         "--published-crosspoints {input.published_crosspoints} "

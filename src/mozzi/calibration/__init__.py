@@ -4,14 +4,17 @@ The paper's 250cc data set (section 2) is not published; ``params/paper250.yaml`
 is a reconstruction. The parameters the paper does not state and the
 literature leaves open (front-frame compliance and its axis, steering damper,
 tyre cornering and camber stiffness, relaxation lengths, radial stiffness and
-damping, camber twisting torque, wheel spin inertias, suspension damping,
-main-frame inertia, rider mass and height) are fitted by bounded least squares
+damping, camber twisting torque, suspension damping, rider mass and height) and
+the inertia in physical quantities (the whole vehicle's roll and yaw radii of
+gyration, reached by the main frame; the wheels' spin inertia ratios
+``I / (m r^2)``) are fitted by bounded least squares
 (:func:`scipy.optimize.least_squares`) to a *training* set:
 
 - the mode statements of section 2 (``paper/published_modes.csv``): weave,
   wobble, rear wobble, capsize, bounce, pitch and hop frequencies / stability;
-- the top-view cross points of sections 4.1 and 5.1 (18 values) and the
-  slopes between their saddle and road planes.
+- the top-view cross points of sections 4.1 and 5.1 (18 values), the
+  slopes between their saddle and road planes, and the tilt and road crossing
+  of the screw axis through the three top-view planes.
 
 Each mode statement must be met with a margin inside its interval on the speed
 grid the workflow analyses the calibrated set on; the verdicts are those of
@@ -30,8 +33,8 @@ settings
     ``config/calibration.yaml``.
 overlay
     Parameter values as an overlay of the base set (twist joint, rider mass and
-    height with the paper's centre of mass kept, wheel inertias); the calibrated
-    overlay file.
+    height with the paper's centre of mass kept, wheel inertias, the radii of
+    gyration of vehicle and rider); the calibrated overlay file.
 quantities
     What the targets read from one set: the named modes, the hop root pairs,
     the cross points.

@@ -131,7 +131,7 @@ def sensitivity_table(
     range) and ``elasticity`` = derivative x p / crosspoint.
     """
     specs = problem.settings.parameters
-    cp_targets = [t for t in targets if t.kind in ("crosspoint", "slope")]
+    cp_targets = [t for t in targets if t.kind in ("crosspoint", "slope", "axis")]
     base_q = problem.quantities(fitted)
 
     def read(q: ModelQuantities) -> dict[str, float]:
@@ -148,7 +148,10 @@ def sensitivity_table(
         lo, hi = fitted.copy(), fitted.copy()
         lo[j] = max(s.lower, fitted[j] - h)
         hi[j] = min(s.upper, fitted[j] + h)
-        v_lo, v_hi = read(problem.quantities(lo)), read(problem.quantities(hi))
+        try:
+            v_lo, v_hi = read(problem.quantities(lo)), read(problem.quantities(hi))
+        except EVALUATION_ERRORS:  # a step out of the valid sets (no trim, invalid bodies)
+            v_lo = v_hi = {}
         for key, c0 in v0.items():
             der = (v_hi.get(key, math.nan) - v_lo.get(key, math.nan)) / (hi[j] - lo[j])
             rows.append(
@@ -231,7 +234,7 @@ def parameter_scans(problem: CalibrationProblem, fitted: np.ndarray) -> pd.DataF
     """
     specs = problem.settings.parameters
     names = [sp.name for sp in specs]
-    modes = [t for t in problem.settings.train() if t.kind in ("mode", "slope")]
+    modes = [t for t in problem.settings.train() if t.kind in ("mode", "slope", "axis")]
     rows = []
     for name, points in problem.settings.scans:
         j = names.index(name)

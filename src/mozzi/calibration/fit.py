@@ -68,10 +68,11 @@ OUTPUT_FILES: tuple[str, ...] = (
 class CalibrationResult:
     """Outcome of :func:`calibrate` (all SI units): the values and every output, unwritten.
 
-    ``initial`` is the base set's value of each parameter (clipped into its
-    bounds), ``least_squares`` the optimum, ``fitted`` the value after the
-    repair. ``parameters``, ``residuals``, ``sensitivity``, ``levers``,
-    ``scans`` and ``holdout`` are the tables of :data:`OUTPUT_FILES`,
+    ``initial`` is the start of each parameter (the base set's value clipped into
+    its bounds, or the settings' ``start``), ``least_squares`` the optimum,
+    ``fitted`` the value after the repair. ``parameters``, ``residuals``,
+    ``sensitivity``, ``levers``, ``scans`` and ``holdout`` are the tables of
+    :data:`OUTPUT_FILES`,
     ``overlay`` the calibrated overlay (YAML text) and ``summary`` the
     document of ``calibration_summary.json``.
     """
@@ -151,7 +152,10 @@ def parameter_table(
     least_squares_values: np.ndarray,
     fitted: np.ndarray,
 ) -> pd.DataFrame:
-    """``calibration_parameters.csv``: start, least-squares and final value, bounds, source."""
+    """``calibration_parameters.csv``: start, least-squares and final value, bounds, sources.
+
+    ``start_source`` is "base file", or why the settings give the start instead.
+    """
     lower = np.array([s.lower for s in specs])
     upper = np.array([s.upper for s in specs])
     return pd.DataFrame(
@@ -165,6 +169,7 @@ def parameter_table(
             "scale": [s.scale for s in specs],
             "at_bound": bound_position(fitted, lower, upper),
             "bound_source": [s.bound_source for s in specs],
+            "start_source": [s.start_source or "base file" for s in specs],
         }
     )
 
@@ -453,7 +458,8 @@ def calibrate(
     uncalibrated = verify_statements(
         statement_sweep(problem.base, grid), settings.statements, settings.mode_statements()
     )
-    q_cal, q_unc = problem.quantities(fitted), problem.quantities(initial)
+    q_cal = problem.quantities(fitted)
+    q_unc = evaluate_parameters(problem.base, settings.speeds, settings.crosspoint_speeds)
     residuals = _residuals(settings, q_cal, q_unc, done.verified, uncalibrated)
     holdout = holdout_table(settings.holdout(), _compared_sets(settings, q_cal, q_unc, notes))
     sens, scans = _evidence(problem, fitted, sensitivity)

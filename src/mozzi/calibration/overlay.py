@@ -8,8 +8,13 @@ are derived instead:
 - ``rider.mass`` and ``rider_upper_body.height_above_saddle``
   (:data:`MASS_PARAMETERS`) move mass inside the chassis with the chassis mass
   and the paper's centre of mass kept (:func:`mass_overlay`);
-- a wheel's spin inertia (:data:`SPIN_INERTIAS`) moves its diametral inertia in
-  proportion.
+- a wheel's spin inertia (:data:`SPIN_INERTIAS`), or its ratio ``I / (m r^2)``
+  (:data:`SPIN_RATIOS`), moves its diametral inertia in proportion;
+- the whole vehicle's radii of gyration about its centre of mass
+  (:data:`RADII_OF_GYRATION`: roll, pitch, yaw of vehicle and rider) are reached by
+  the main frame's inertia, the one body whose inertia the paper's description
+  leaves open (:func:`radii_overlay`); a total no valid main frame reaches is an
+  error.
 
 :func:`overlay_for` turns values into an overlay mapping (changed leaves
 ``{value, source}``); :func:`overlay_text` is the calibrated overlay in the
@@ -27,9 +32,10 @@ import numpy as np
 import yaml
 
 from mozzi.calibration.settings import ParameterSpec
-from mozzi.inertia import RigidBody
+from mozzi.derived import radii_of_gyration, vehicle_bodies
+from mozzi.inertia import Inertia, RigidBody, combine_bodies, inertia_problems
 from mozzi.outputs import write_text
-from mozzi.parameters import ParameterError, Parameters, deep_merge
+from mozzi.parameters import ParameterError, Parameters, deep_merge, load_parameters
 
 #: Special parameter: twist joint moved along the steering axis (distance, m).
 TWIST_AXIS_POINT = "front_frame.twist_axis_point"
@@ -49,6 +55,22 @@ SPIN_INERTIAS: dict[str, str] = {
     "front_wheel.spin_inertia": "front_wheel",
     "rear_wheel.spin_inertia": "rear_wheel",
 }
+#: Wheel spin inertias as the ratio ``I / (m r^2)`` (``r`` the rolling radius, the
+#: wheel centre's height at rest), and their wheel; the diametral inertia moves in
+#: proportion.
+SPIN_RATIOS: dict[str, str] = {
+    "front_wheel.spin_inertia_ratio": "front_wheel",
+    "rear_wheel.spin_inertia_ratio": "rear_wheel",
+}
+#: Radii of gyration (m) of vehicle and rider about their centre of mass, and the
+#: tensor element each sets (SAE: roll about x, pitch about y, yaw about z).
+RADII_OF_GYRATION: dict[str, str] = {
+    "vehicle.roll_radius_of_gyration": "xx",
+    "vehicle.pitch_radius_of_gyration": "yy",
+    "vehicle.yaw_radius_of_gyration": "zz",
+}
+#: The body whose inertia reaches the requested radii of gyration.
+INERTIA_BODY = "main_frame"
 
 
 def _get(content: Mapping[str, Any], dotted: str) -> Any:
@@ -79,7 +101,19 @@ def _special_value(base: Parameters, name: str) -> float:
         return float(sum(parts[p].mass for p in RIDER_PARTS))
     if name == RIDER_HEIGHT:
         return float(base.saddle_point[1] - parts["rider_upper_body"].centre_of_mass[1])
+    if name in SPIN_RATIOS:
+        wheel = getattr(base, SPIN_RATIOS[name])
+        return float(wheel.spin_inertia / (wheel.mass * wheel.centre[1] ** 2))
+    if name in RADII_OF_GYRATION:
+        axis = name.split(".")[1].split("_")[0]
+        return radii_of_gyration(combine_bodies(vehicle_bodies(base)))[axis]
     raise KeyError(name)
+
+
+#: Parameters whose start is computed from the loaded base set, not read from a leaf.
+COMPUTED_PARAMETERS: frozenset[str] = (
+    MASS_PARAMETERS | frozenset(SPIN_RATIOS) | frozenset(RADII_OF_GYRATION)
+)
 
 
 def initial_values(
@@ -87,15 +121,19 @@ def initial_values(
     specs: Sequence[ParameterSpec],
     base: Parameters | None = None,
 ) -> np.ndarray:
-    """Base-file value of each free parameter (0 for the twist-joint shift).
+    """Start of each free parameter: the settings' ``start``, else the base set's value.
 
-    The rider parameters (:data:`MASS_PARAMETERS`) need the loaded ``base``.
+    The twist-joint shift starts at 0; the computed parameters
+    (:data:`COMPUTED_PARAMETERS`: rider, spin-inertia ratios, radii of gyration)
+    need the loaded ``base``.
     """
     out = []
     for s in specs:
-        if s.name == TWIST_AXIS_POINT:
+        if s.start is not None:
+            out.append(s.start)
+        elif s.name == TWIST_AXIS_POINT:
             out.append(0.0)
-        elif s.name in MASS_PARAMETERS:
+        elif s.name in COMPUTED_PARAMETERS:
             if base is None:
                 raise ValueError(f"{s.name}: initial value needs the loaded base set")
             out.append(_special_value(base, s.name))
@@ -192,13 +230,15 @@ def overlay_for(
     """
     masses = {s.name: float(v) for s, v in zip(specs, values, strict=True)
               if s.name in MASS_PARAMETERS}  # fmt: skip
+    radii = {s.name: float(v) for s, v in zip(specs, values, strict=True)
+             if s.name in RADII_OF_GYRATION}  # fmt: skip
     tree: dict[str, Any] = {}
     if masses:
         text = source or f"calibrated: trial values of {sorted(masses)}"
         tree = mass_overlay(base, masses, text)
     for s, v in zip(specs, values, strict=True):
         text = source or f"calibrated: trial value of {s.name}"
-        if s.name in MASS_PARAMETERS:
+        if s.name in MASS_PARAMETERS or s.name in RADII_OF_GYRATION:
             continue
         if s.name == TWIST_AXIS_POINT:
             dx, dz = steering_axis_down(base)
@@ -213,10 +253,94 @@ def overlay_for(
             _set(tree, f"{SPIN_INERTIAS[s.name]}.diametral_inertia",
                  {"value": diametral, "source": note})  # fmt: skip
             leaf = {"value": float(v), "source": text}
+        elif s.name in SPIN_RATIOS:
+            name = SPIN_RATIOS[s.name]
+            _spin_leaves(tree, name, getattr(base, name), float(v), text)
+            continue
         else:
             leaf = {"value": float(v), "source": text}
         _set(tree, s.name, leaf)
+    if radii:
+        text = source or f"calibrated: trial values of {sorted(radii)}"
+        tree = deep_merge(tree, radii_overlay(base, tree, radii, text))
     return tree
+
+
+def _spin_leaves(tree: dict[str, Any], name: str, wheel: Any, ratio: float, text: str) -> None:
+    """Spin inertia ``ratio m r^2`` of a wheel, its diametral inertia in proportion."""
+    spin = ratio * wheel.mass * wheel.centre[1] ** 2
+    diametral = wheel.diametral_inertia * spin / wheel.spin_inertia
+    note = f"{text} (I / (m r^2) = {ratio:.6g}; diametral inertia in proportion)"
+    _set(tree, f"{name}.spin_inertia", {"value": float(spin), "source": note})
+    _set(tree, f"{name}.diametral_inertia", {"value": float(diametral), "source": note})
+
+
+def main_frame_inertia_for_radii(params: Parameters, radii: Mapping[str, float]) -> Inertia:
+    """Main-frame inertia that gives vehicle and rider the requested radii of gyration.
+
+    The whole tensor about the common centre of mass is the main frame's own
+    tensor plus everything else (:func:`mozzi.inertia.combine_bodies`), so each
+    requested diagonal element ``m_total k^2`` fixes the main frame's element.
+    The product ``xz`` is kept; so are the elements not requested, except the
+    pitch element when the roll one is requested and the pitch one not: it then
+    follows :func:`_pitch_element` (the frame's vertical share of its roll
+    inertia kept), so a lower roll inertia does not break the triangle inequality.
+
+    Raises
+    ------
+    ParameterError
+        If the main frame would need a tensor that is not physical (not positive
+        definite or violating the triangle inequality): no valid set of bodies has
+        those radii with the other bodies as they are.
+    """
+    whole = combine_bodies(vehicle_bodies(params))
+    own = params.chassis_parts[INERTIA_BODY].inertia
+    elements = {k: getattr(own, k) for k in ("xx", "yy", "zz", "xz")}
+    for name, k in radii.items():
+        comp = RADII_OF_GYRATION[name]
+        elements[comp] += whole.mass * k * k - getattr(whole.inertia, comp)
+    asked = {RADII_OF_GYRATION[n] for n in radii}
+    if "xx" in asked and "yy" not in asked:
+        elements["yy"] = _pitch_element(own, elements["xx"], elements["zz"])
+    inertia = Inertia(**elements)
+    problems = inertia_problems(f"chassis.parts.{INERTIA_BODY}.inertia", inertia)
+    if problems:
+        asked = ", ".join(f"{n.split('.')[1]} {v:.4g} m" for n, v in sorted(radii.items()))
+        need = ", ".join(f"I{k} {v:.4g}" for k, v in elements.items())
+        raise ParameterError(
+            [f"vehicle radii of gyration ({asked}) cannot be reached with valid bodies: "
+             f"the main frame would need {need} kg m^2; {problems[0]}"]
+        )  # fmt: skip
+    return inertia
+
+
+def _pitch_element(own: Inertia, ixx: float, izz: float) -> float:
+    """Main-frame ``Iyy`` with its roll inertia shared as before between height and width.
+
+    ``Ixx = int(y^2 + z^2) dm``: the frame's vertical share
+    ``f = int(z^2) / (int(y^2) + int(z^2)) = (Ixx + Iyy - Izz) / (2 Ixx)`` is kept, so
+    ``Iyy = Izz + (2 f - 1) Ixx``. Any positive ``Ixx`` and ``Izz >= (1 - f) Ixx`` then
+    gives non-negative second moments along x, y and z (the triangle inequalities).
+    """
+    share = min(1.0, max(0.0, (own.xx + own.yy - own.zz) / (2.0 * own.xx)))
+    return izz + (2.0 * share - 1.0) * ixx
+
+
+def radii_overlay(
+    base: Parameters, tree: Mapping[str, Any], radii: Mapping[str, float], text: str
+) -> dict[str, Any]:
+    """Main-frame inertia leaves that give the set ``base + tree`` the requested radii.
+
+    See :func:`main_frame_inertia_for_radii`; the set is read with ``tree`` first
+    (rider mass and height, wheel inertias), so the radii are those of the final set.
+    """
+    trial = load_parameters(base.path, dict(tree)) if tree else base
+    inertia = main_frame_inertia_for_radii(trial, radii)
+    out: dict[str, Any] = {}
+    for comp in ("xx", "yy", "zz"):
+        _set(out, f"chassis.parts.{INERTIA_BODY}.inertia.{comp}",
+             {"value": float(getattr(inertia, comp)), "source": text})  # fmt: skip
+    return out
 
 
 def _leaf_source(
@@ -266,9 +390,16 @@ def overlay_text(
                 f"{specs[i].name} = {values[i]:.6g} ({texts[i]})" for i in masses)  # fmt: skip
         tree = deep_merge(tree, overlay_for([values[i] for i in masses],
                                             [specs[i] for i in masses], base, text))  # fmt: skip
+    radii = [i for i, s in enumerate(specs) if s.name in RADII_OF_GYRATION]
     for i, s in enumerate(specs):
-        if i not in masses:
+        if i not in masses and i not in radii:
             tree = deep_merge(tree, overlay_for([values[i]], [s], base, texts[i]))
+    if radii:
+        text = "calibrated: main-frame inertia that gives vehicle and rider " + "; ".join(
+            f"{specs[i].name} = {values[i]:.6g} ({texts[i]})" for i in radii)  # fmt: skip
+        rest = {k: v for k, v in tree.items() if k not in ("base", "description")}
+        tree = deep_merge(tree, radii_overlay(
+            base, rest, {specs[i].name: float(values[i]) for i in radii}, text))  # fmt: skip
     return "# Calibrated overlay of params/paper250.yaml written by mozzi.calibration.\n" + (
         yaml.safe_dump(tree, sort_keys=False, width=100, allow_unicode=False)
     )

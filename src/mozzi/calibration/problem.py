@@ -22,7 +22,12 @@ from mozzi.calibration.quantities import (
     evaluate_parameters,
     mode_statement_value,
 )
-from mozzi.calibration.settings import CalibrationSettings, Target, crosspoint_slope
+from mozzi.calibration.settings import (
+    CalibrationSettings,
+    Target,
+    crosspoint_axis,
+    crosspoint_slope,
+)
 from mozzi.parameters import ParameterError, Parameters, load_parameters
 from mozzi.trim import TrimError
 
@@ -51,7 +56,7 @@ def target_residual(target: Target, model: float, missing: float) -> float:
     """
     if not math.isfinite(model):
         return target.weight * missing
-    if target.kind in ("crosspoint", "slope"):
+    if target.kind in ("crosspoint", "slope", "axis"):
         # Bounded: linear for small errors, saturating at pi/2 L/scale; a cross point
         # passing through infinity (axis parallel to the plane) stays finite.
         length = target.saturation_length
@@ -75,6 +80,9 @@ def model_values(
         elif t.kind == "slope":
             mode, _, _, speed = t.key.split("/")
             out.append(crosspoint_slope(q.crosspoints, mode, float(speed)))
+        elif t.kind == "axis":
+            mode, _, quantity, speed = t.key.split("/")
+            out.append(crosspoint_axis(q.crosspoints, mode, float(speed))[quantity])
         else:
             out.append(q.crosspoints.get(t.key, math.nan))
     return np.array(out, dtype=float)

@@ -24,6 +24,7 @@ import numpy as np
 import pandas as pd
 import yaml
 
+from mozzi.axis_line import axis_line_from_top_views
 from mozzi.modes.paper_comparison import (
     interval_margin,
     interval_outside,
@@ -34,6 +35,11 @@ from mozzi.parameters import ParameterError
 
 #: Heights (m above the road) of the transverse planes of the slope targets (section 4.1).
 SLOPE_PLANES: dict[str, float] = {"saddle": 0.8, "road": 0.0}
+#: Heights (m above the road) of the three transverse planes of section 4.1: the
+#: saddle (0.8 m), the centre of mass (0.58 m) and the road.
+TOP_PLANES: dict[str, float] = {"saddle": 0.8, "com": 0.58, "road": 0.0}
+#: Quantities of the screw-axis line through the top views (:func:`crosspoint_axis`).
+AXIS_QUANTITIES: tuple[str, ...] = ("tilt", "road_x")
 
 
 @dataclass(frozen=True)
@@ -41,7 +47,9 @@ class ParameterSpec:
     """One free parameter: dotted leaf, bounds (SI) and where the bounds come from.
 
     The optimiser works on a unit coordinate per parameter, mapped linearly or
-    logarithmically (``scale``) onto ``[lower, upper]``.
+    logarithmically (``scale``) onto ``[lower, upper]``. ``start`` (optional, with
+    ``start_source`` saying why) replaces the base set's value as the start of the
+    fit, for a parameter whose base value lies where no valid set exists.
     """
 
     name: str
@@ -49,6 +57,8 @@ class ParameterSpec:
     upper: float
     scale: str = "linear"
     bound_source: str = ""
+    start: float | None = None
+    start_source: str = ""
 
     def to_unit(self, value: float) -> float:
         """Map a physical value onto [0, 1] (linear or logarithmic)."""
@@ -68,9 +78,10 @@ class Target:
     """One calibration target (a mode statement, a cross point or a top-view slope).
 
     ``role`` is ``"train"`` (in the residual) or ``"holdout"`` (reported only).
-    ``kind`` is ``"mode"``, ``"crosspoint"`` or ``"slope"``; ``key`` identifies
-    the model quantity (statement id, ``mode/view/plane/speed`` or
-    ``mode/top/slope/speed``). ``value`` may be NaN for interval-only
+    ``kind`` is ``"mode"``, ``"crosspoint"``, ``"slope"`` or ``"axis"``; ``key``
+    identifies the model quantity (statement id, ``mode/view/plane/speed``,
+    ``mode/top/slope/speed``, or ``mode/top/tilt/speed`` and
+    ``mode/top/road_x/speed`` of the screw-axis line). ``value`` may be NaN for interval-only
     statements; ``lower``/``upper`` may be infinite. ``required_margin`` is the
     distance a mode statement must keep inside its interval, ``floor`` the
     least value its quantity can take
@@ -170,6 +181,33 @@ def crosspoint_slope(values: Mapping[str, float], mode: str, speed: float) -> fl
     hi = values.get(crosspoint_key(mode, "top", "saddle", speed), math.nan)
     lo = values.get(crosspoint_key(mode, "top", "road", speed), math.nan)
     return (hi - lo) / (-(SLOPE_PLANES["saddle"] - SLOPE_PLANES["road"]))
+
+
+def axis_key(mode: str, quantity: str, speed: float) -> str:
+    """Key of a screw-axis line target, e.g. ``weave/top/tilt/30``."""
+    return f"{mode}/top/{quantity}/{speed:g}"
+
+
+def crosspoint_axis(values: Mapping[str, float], mode: str, speed: float) -> dict[str, float]:
+    """Tilt (deg) and road crossing x (m) of the screw axis through the top-view cross points.
+
+    The top-view cross points of one mode and speed lie on the screw axis of the
+    instant the saddle crosses ``y = 0`` (sections 4.1, 5.1); the least-squares
+    line through the three planes of :data:`TOP_PLANES`
+    (:func:`mozzi.axis_line.axis_line_from_top_views`) gives ``tilt`` =
+    ``atan(dx/dh)`` from the vertical (positive leaning forward) and ``road_x``,
+    its crossing of the road ahead of the rear contact. NaN without two planes.
+    """
+    heights, xs = [], []
+    for plane, h in TOP_PLANES.items():
+        x = values.get(crosspoint_key(mode, "top", plane, speed), math.nan)
+        if math.isfinite(x):
+            heights.append(h)
+            xs.append(x)
+    if len(heights) < 2:
+        return {"tilt": math.nan, "road_x": math.nan}
+    line = axis_line_from_top_views(heights, xs)
+    return {"tilt": math.degrees(math.atan(line.slope)), "road_x": line.road_x}
 
 
 def required_margin(
@@ -308,6 +346,51 @@ def slope_targets(table: pd.DataFrame, cfg: Mapping[str, Any]) -> list[Target]:
     return out
 
 
+def axis_targets(table: pd.DataFrame, cfg: Mapping[str, Any]) -> list[Target]:
+    """Training targets on the screw-axis line through the top views (``cfg['axis']``).
+
+    Per mode and speed the tilt (deg) and the road crossing (m) of
+    :func:`crosspoint_axis`, from the *top-view* (training) cross points only.
+    ``cfg['axis']``: ``modes``, ``tilt_scale_deg``, ``road_scale_m``, ``weight``
+    and the saturation lengths ``tilt_saturation_deg``, ``road_saturation_m``.
+    """
+    acfg = cfg.get("axis") or {}
+    if not acfg or "top" not in set(cfg.get("train_views", ["top"])):
+        return []
+    top = {
+        crosspoint_key(r.mode, r.view, r.plane, float(r.speed_mps)): float(r.value_m)
+        for r in table.itertuples(index=False)
+        if r.view == "top"
+    }
+    scales = {"tilt": float(acfg.get("tilt_scale_deg", 1.0)),
+              "road_x": float(acfg.get("road_scale_m", 0.01))}  # fmt: skip
+    lengths = {"tilt": float(acfg.get("tilt_saturation_deg", 20.0)),
+               "road_x": float(acfg.get("road_saturation_m", 0.25))}  # fmt: skip
+    out = []
+    for mode in acfg.get("modes", ["weave", "wobble"]):
+        for speed in sorted({float(s) for s in table["speed_mps"]}):
+            line = crosspoint_axis(top, mode, speed)
+            for quantity in AXIS_QUANTITIES:
+                if not math.isfinite(line[quantity]):
+                    continue
+                out.append(
+                    Target(
+                        key=axis_key(mode, quantity, speed),
+                        kind="axis",
+                        role="train",
+                        value=line[quantity],
+                        lower=-math.inf,
+                        upper=math.inf,
+                        scale=scales[quantity],
+                        weight=float(acfg.get("weight", 1.0)),
+                        description="section 4.1/5.1: screw-axis line through the three "
+                        f"top-view planes, {'tilt (deg)' if quantity == 'tilt' else 'road x (m)'}",
+                        saturation_length=lengths[quantity],
+                    )
+                )
+    return out
+
+
 def data_file(settings_path: str | Path, field_name: str, name: str | Path) -> Path:
     """A file named in the settings, relative to the current working directory.
 
@@ -347,7 +430,12 @@ def load_settings(path: str | Path) -> CalibrationSettings:
         path, "targets.crosspoints.file", ccfg.get("file", "paper/published_crosspoints.csv")
     )
     cps = pd.read_csv(cps_file, dtype={"section": str})
-    targets = mode_targets(modes, mcfg) + crosspoint_targets(cps, ccfg) + slope_targets(cps, ccfg)
+    targets = (
+        mode_targets(modes, mcfg)
+        + crosspoint_targets(cps, ccfg)
+        + slope_targets(cps, ccfg)
+        + axis_targets(cps, ccfg)
+    )
     comparison_sets = {
         str(name): str(data_file(path, f"comparison_sets.{name}", file))
         for name, file in (cfg.get("comparison_sets", {}) or {}).items()
@@ -380,7 +468,15 @@ def _parameter_specs(items: Sequence[Mapping[str, Any]], path: str | Path) -> li
             upper=float(item["upper"]),
             scale=str(item.get("scale", "linear")),
             bound_source=str(item.get("bound_source", "")).strip(),
+            start=None if item.get("start") is None else float(item["start"]),
+            start_source=str(item.get("start_source", "")).strip(),
         )
+        if spec.start is not None and not (spec.lower <= spec.start <= spec.upper
+                                           and spec.start_source):  # fmt: skip
+            raise ValueError(
+                f"{path}: {spec.name}: start {spec.start} must lie in the bounds and have a "
+                "start_source"
+            )
         if not spec.lower < spec.upper:
             raise ValueError(f"{path}: {spec.name}: lower {spec.lower} >= upper {spec.upper}")
         if spec.scale not in ("linear", "log"):

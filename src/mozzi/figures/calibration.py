@@ -9,6 +9,7 @@ import numpy as np
 import pandas as pd
 from matplotlib.colors import SymLogNorm
 
+from mozzi.calibration.settings import AXIS_QUANTITIES
 from mozzi.figures.style import new_figure, save_figure
 from mozzi.outputs import write_table
 
@@ -18,11 +19,14 @@ def sensitivity_grid(
 ) -> tuple[pd.DataFrame, pd.Series | None]:
     """Target x parameter grid of the normalised sensitivities, and each target's role.
 
-    Only cross-point and slope targets (roles ``train`` and ``holdout``) are kept;
+    Only cross-point and slope targets (roles ``train`` and ``holdout``) are kept, in
+    metres (slopes m/m): the screw-axis tilts (degrees) and road crossings are left out;
     parameters in the order of ``names``.
     """
     sens = sensitivity
-    sens = sens[sens["role"].isin(["train", "holdout"])] if len(sens) else sens
+    if len(sens):
+        axis = sens["target"].str.split("/").str[2].isin(AXIS_QUANTITIES)
+        sens = sens[sens["role"].isin(["train", "holdout"]) & ~axis]
     if not len(sens):
         return pd.DataFrame(), None
     order = list(dict.fromkeys(sens["target"]))

@@ -24,6 +24,23 @@ CHANNEL_LABELS: dict[str, str] = {
     "steer_rad": "steer angle (rad)",
 }
 MODE_COLOURS = {"weave": "tab:blue", "wobble": "tab:orange"}
+#: The time axis ends this many time constants of the slowest identified mode after the
+#: start of the free response (the rest of the log is noise); its data CSV holds it all.
+SHOWN_TIME_CONSTANTS = 5.0
+
+
+def shown_time(analysis: LogAnalysis) -> tuple[float, float]:
+    """Time range drawn, s: from before the excitation to the slowest mode's decay."""
+    log, window = analysis.log, analysis.fit.data.window
+    start = float(log.time[window.start])
+    rates = [-m.pole.real for m in analysis.fit.modes.values() if m.pole.real < 0.0]
+    decayed = (
+        start + SHOWN_TIME_CONSTANTS / min(rates)
+        if len(rates) == len(analysis.fit.modes)
+        else np.inf
+    )
+    first = max(float(log.time[0]), window.excitation[0] - 0.5)
+    return first, float(min(decayed, log.time[window.stop - 1]))
 
 
 def log_fit_data(analysis: LogAnalysis) -> pd.DataFrame:
@@ -65,6 +82,7 @@ def plot_log_fit(analysis: LogAnalysis, title: str = "") -> object:
         ax.set_ylabel(CHANNEL_LABELS.get(name, name))
     fig.legend(*axes[0].get_legend_handles_labels(), loc="outside lower center", ncols=3)
     axes[-1].set_xlabel("time (s)")
+    axes[-1].set_xlim(*shown_time(analysis))
     axes[0].set_title(title or f"{Path(analysis.log.source).name} at {analysis.speed:g} m/s")
     return fig, frame
 

@@ -13,16 +13,24 @@ read from the accelerometers is uncertain by ``acc_bias / g`` (an
 accelerometer bias tilts it, :mod:`~mozzi.identification.reconstruction`);
 its effect on each number, found by moving the pitch by that much either way,
 is a second component of the standard uncertainty (type B, in the GUM's
-words), combined with the first in quadrature. Not in the uncertainty: what
-the linear fit of a nonlinear response makes of it (the lightly damped wobble
-of paper250 comes out 0.1 % low in frequency, many times its noise part; see
-the tests).
+words), combined with the first in quadrature. A third part (type B) is the
+change of every number of a mode when the free response is fitted again from
+where that mode's amplitude has halved (:func:`later_start`): the poles and
+shapes of a linear free response do not depend on where the fit starts, so
+the change shows what the fitted model leaves out, heavily damped neighbours
+of a mode that have not died out at the start of the window and a response
+that is not linear in its amplitude. The bootstrap cannot see either: it
+refits replicates of the fitted model, which holds neither. Measured on the
+synthetic logs of paper250_calibrated: the wobble at 10 m/s (7.9 Hz, beside
+the rear wobble at 9.2 Hz, zeta 0.38) comes out with its tilt 1.7 to 3.5
+degrees high over five noise seeds while its bootstrap spread is 0.6 to 0.9
+degrees; with this part the standard uncertainty is 2 to 3.6 degrees.
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 import pandas as pd
@@ -30,7 +38,7 @@ import pandas as pd
 from mozzi.centrodes import CentrodeResult, analyse_modes, crosspoints_table
 from mozzi.identification.bootstrap import BootstrapOptions, nearest_modes, replicate_signals
 from mozzi.identification.comparison import axis_tilt, axis_tilts
-from mozzi.identification.imu_log import ImuLog
+from mozzi.identification.imu_log import ImuLog, LogError
 from mozzi.identification.modal_fit import IdentifiedMode, ModalFit, ModalFitOptions, modal_fit
 from mozzi.identification.mounting import VehicleGeometry
 from mozzi.identification.pencil import frequency_damping
@@ -56,6 +64,9 @@ class AnalysisOptions:
         Trim pitch, rad, replacing the one read from the accelerometers.
     trim_pitch_std : float
         Its standard uncertainty, rad (with ``trim_pitch``).
+    window_shift : float
+        Shortest later start of the second fit whose change is the window part
+        of the uncertainty, s (0: no window part).
     """
 
     modal: ModalFitOptions = field(default_factory=ModalFitOptions)
@@ -63,6 +74,7 @@ class AnalysisOptions:
     acc_bias: float = 0.1
     trim_pitch: float | None = None
     trim_pitch_std: float = 0.0
+    window_shift: float = 0.1
 
 
 @dataclass(frozen=True)
@@ -152,18 +164,66 @@ def _spread(samples: Mapping[tuple[str, ...], Sequence[float]]) -> dict[tuple[st
     return spread
 
 
+def later_start(fit: ModalFit, mode: str, options: AnalysisOptions) -> float:
+    """How much later the second fit of ``mode`` starts, s.
+
+    Where the mode's amplitude has halved (``ln 2 / |Re lambda|``), at least
+    ``window_shift``, and no later than leaves ``min_free`` of free response.
+    """
+    sigma = abs(float(fit.modes[mode].pole.real))
+    halved = np.log(2.0) / sigma if sigma > 0.0 else np.inf
+    data = fit.data
+    room = float(data.time[-1]) - options.modal.window.min_free
+    return float(max(options.window_shift, min(halved, room)))
+
+
+def window_change(
+    log: ImuLog,
+    fit: ModalFit,
+    speed: float,
+    geometry: VehicleGeometry,
+    pitch: float,
+    options: AnalysisOptions,
+) -> dict[tuple[str, ...], float]:
+    """|change| of each mode's statistics when its fit starts later (:func:`later_start`).
+
+    Statistics of a mode the later fit does not find, or a log too short for
+    it, get no entry (module docstring).
+    """
+    if options.window_shift <= 0.0:
+        return {}
+    base = _statistics(fit.modes, speed, geometry, pitch)
+    window = options.modal.window
+    change: dict[tuple[str, ...], float] = {}
+    for name in fit.modes:
+        settle = window.settle + later_start(fit, name, options)
+        later = replace(options.modal, window=replace(window, settle=settle))
+        try:
+            modes = modal_fit(log, later).modes
+        except LogError:
+            continue
+        if name not in modes:
+            continue
+        moved = _statistics({name: modes[name]}, speed, geometry, pitch)
+        change |= {k: abs(moved[k] - base[k]) for k in moved.keys() & base.keys()
+                   if np.isfinite(moved[k] - base[k])}  # fmt: skip
+    return change
+
+
 def uncertainties(
     fit: ModalFit,
     speed: float,
     geometry: VehicleGeometry,
     pitch: tuple[float, float],
     options: AnalysisOptions,
+    log: ImuLog | None = None,
 ) -> dict[str, dict[tuple[str, ...], float]]:
     """Standard uncertainty of every statistic and its parts.
 
     ``pitch`` is the trim pitch and its standard uncertainty, rad. Returns the
-    parts ``noise`` (bootstrap) and ``pitch`` (trim pitch) and their quadrature
-    sum ``total`` (NaN where the replicates give no spread).
+    parts ``noise`` (bootstrap), ``pitch`` (trim pitch) and, given the
+    ``log``, ``window`` (:func:`window_change`), and their quadrature sum
+    ``total`` (NaN where the replicates give no spread).
     """
     samples: dict[tuple[str, ...], list[float]] = {}
     for signals in replicate_signals(fit, options.bootstrap):
@@ -174,8 +234,12 @@ def uncertainties(
     up = _statistics(fit.modes, speed, geometry, pitch[0] + pitch[1])
     down = _statistics(fit.modes, speed, geometry, pitch[0] - pitch[1])
     tilt = {k: abs(up[k] - down[k]) / 2.0 for k in up.keys() & down.keys()}
-    total = {k: float(np.hypot(u, tilt.get(k, 0.0))) for k, u in noise.items()}
-    return {"noise": noise, "pitch": tilt, "total": total}
+    shift = window_change(log, fit, speed, geometry, pitch[0], options) if log else {}
+    total = {
+        k: float(np.sqrt(u**2 + tilt.get(k, 0.0) ** 2 + shift.get(k, 0.0) ** 2))
+        for k, u in noise.items()
+    }
+    return {"noise": noise, "pitch": tilt, "window": shift, "total": total}
 
 
 def modes_table(
@@ -246,9 +310,10 @@ def analyse_log(
         results, geometry.centre_of_mass, rear_contact_x=geometry.rear_contact_x,
         parameter_set=name,
     )  # fmt: skip
-    u = uncertainties(fit, speed, geometry, pitch, opts)
-    for column, part in (("value_std_m", "total"), ("value_std_noise_m", "noise"),
-                         ("value_std_pitch_m", "pitch")):  # fmt: skip
+    u = uncertainties(fit, speed, geometry, pitch, opts, log)
+    parts = (("value_std_m", "total"), ("value_std_noise_m", "noise"),
+             ("value_std_pitch_m", "pitch"), ("value_std_window_m", "window"))  # fmt: skip
+    for column, part in parts:
         table[column] = [
             u[part].get((str(r.mode), str(r.view), str(r.plane)), np.nan)
             for r in table.itertuples(index=False)

@@ -31,6 +31,7 @@ from mozzi.centrodes import PAPER_MODES as CENTRODE_MODES
 from mozzi.outputs import atomic_path, write_text
 from mozzi.report.animations import animation_facts, animations
 from mozzi.report.calibration import calibration_section
+from mozzi.report.identification import identification_section
 from mozzi.report.markdown import render_markdown_file
 from mozzi.report.paper_values import paper_values
 from mozzi.report.provenance import display_path, provenance
@@ -43,6 +44,7 @@ from mozzi.report.sections import (
     other_set,
     variants_section,
 )
+from mozzi.report.studies import studies_section
 
 #: The templates (relative to the ``mozzi`` package folder); editing one reruns the report.
 PACKAGE_DATA: tuple[str, ...] = (
@@ -55,7 +57,10 @@ PACKAGE_DATA: tuple[str, ...] = (
     "report/templates/section_weave.html.j2",
     "report/templates/section_wobble.html.j2",
     "report/templates/centrode_mode.html.j2",
+    "report/templates/section_identification.html.j2",
     "report/templates/section_variants.html.j2",
+    "report/templates/section_studies.html.j2",
+    "report/templates/appendix_study_tables.html.j2",
     "report/templates/appendix_parameters.html.j2",
     "report/templates/appendix_benchmark.html.j2",
     "report/templates/appendix_calibration.html.j2",
@@ -109,6 +114,12 @@ class ReportSpec:
     compared : tuple of str, optional
         Sets of the variant comparison, its base set first (default: the variants,
         on ``paper_set``).
+    identification_set : str, optional
+        The set identified from synthetic IMU logs (``<set>/identification/``);
+        None leaves the section out.
+    studies : tuple of Path, optional
+        Folders of the gathered parameter studies (``results/studies/<name>``);
+        none leaves the section out.
     """
 
     results: Path
@@ -128,6 +139,8 @@ class ReportSpec:
     calibration_dir: Path | None = None
     calibration_notes: Path | None = None
     compared: tuple[str, ...] | None = None
+    identification_set: str | None = None
+    studies: tuple[Path, ...] = ()
 
     @property
     def comparison(self) -> Path:
@@ -168,10 +181,13 @@ def section_order(context: dict[str, Any]) -> tuple[list[str], list[str]]:
     """
     sections = ["summary", "modes", "screw"]
     sections += [m for m in CENTRODE_MODES if context["centrodes"]["modes"][m]["figures"]]
+    sections += ["identification"] if context.get("identification") else []
     sections += ["variants"] if context["variants"] else []
+    sections += ["studies"] if context.get("studies") else []
     appendices = ["parameters"]
     appendices += [k for k in ("benchmark", "calibration", "notes", "others") if context[k]]
     appendices = [("calibration_notes" if k == "notes" else k) for k in appendices]
+    appendices += ["study_tables"] if context.get("studies") else []
     return sections, appendices + ["provenance"]
 
 
@@ -243,6 +259,13 @@ def report_context(spec: ReportSpec) -> dict[str, Any]:
             if n not in (name, base)
         ],
         "notes": _notes(spec, calibrated),
+        "identification": (
+            identification_section(spec.results / spec.identification_set / "identification",
+                                   spec.identification_set, out)
+            if spec.identification_set is not None
+            else None
+        ),  # fmt: skip
+        "studies": studies_section(spec.studies, out),
         "published": {
             k: published[k] for k in ("slopes", "small_slopes", "sections", "consistency")
         },

@@ -108,6 +108,7 @@ def parameter_table(params: pd.DataFrame) -> tuple[str, list[dict[str, str]]]:
             "at bound": at_bound,
             "scale": params["scale"],
             "bound source": params["bound_source"],
+            **({"start source": params["start_source"]} if "start_source" in params else {}),
         }
     )
     limiting = [

@@ -26,6 +26,9 @@ STAGES: dict[str, str] = {
     "validate": "validate",
     "synthetic-logs": "synthetic_logs",
     "identify": "identify",
+    "study-samples": "study_samples",
+    "study-batch": "study_batch",
+    "study-gather": "study_gather",
 }
 
 

@@ -132,6 +132,9 @@ def add_analysis_arguments(parser: argparse.ArgumentParser) -> None:
     add("--max-damping", type=float, default=modal.max_damping, help="largest damping ratio")
     add("--min-snr", type=float, default=modal.min_snr, help="smallest amplitude over the noise")
     add("--settle", type=float, default=window.settle, help="delay after the excitation, s")
+    add("--window-shift", type=float, default=AnalysisOptions().window_shift,
+        help="shortest later start of each mode's refit (window part of the uncertainty; "
+        "0: none), s")  # fmt: skip
     add("--replicates", type=int, default=boot.replicates, help="bootstrap replicates")
     add("--seed", type=int, default=boot.seed, help="seed of the bootstrap")
     add("--formats", nargs="+", default=["png"], help="image formats")
@@ -152,6 +155,7 @@ def analysis_options(args: argparse.Namespace) -> AnalysisOptions:
         acc_bias=args.acc_bias,
         trim_pitch=args.trim_pitch,
         trim_pitch_std=args.trim_pitch_std,
+        window_shift=args.window_shift,
     )
 
 

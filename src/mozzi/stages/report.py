@@ -33,6 +33,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--calibration", default=None, help="calibration results folder")
     parser.add_argument("--calibration-notes", default=None, help="docs/calibration.md")
     parser.add_argument("--compared", nargs="*", default=None, help="sets of the comparison")
+    parser.add_argument("--identification-set", default=None,
+                        help="set identified from IMU logs (<set>/identification/)")  # fmt: skip
+    parser.add_argument("--studies", nargs="*", default=[],
+                        help="folders of the parameter studies")  # fmt: skip
     parser.add_argument("--command", required=True, help="the command that rebuilds the report")
     parser.add_argument("--out", required=True, help="report folder")
 
@@ -56,5 +60,7 @@ def run(args: argparse.Namespace) -> list[Path]:
         calibration_dir=Path(args.calibration) if args.calibration else None,
         calibration_notes=Path(args.calibration_notes) if args.calibration_notes else None,
         compared=tuple(args.compared) if args.compared is not None else None,
+        identification_set=args.identification_set,
+        studies=tuple(Path(p) for p in args.studies),
     )
     return build_report(spec)
