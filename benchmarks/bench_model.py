@@ -33,7 +33,7 @@ t2 = time.perf_counter()
 path = model.ensure_generated()
 module = model.generated_module()
 import numpy as np
-q = np.zeros(12, complex); p = np.ones(len(model.PARAMETER_NAMES))
+q = np.zeros(len(model.COORDINATES), complex); p = np.ones(len(model.PARAMETER_NAMES))
 module.eom_batch(q[None, :], q[None, :], p)
 t3 = time.perf_counter()
 print(f"{t1 - t0:.2f} {t2 - t1:.2f} {t3 - t2:.2f}")

@@ -29,6 +29,9 @@ variants:
   - paper250_long_relaxation
   - paper250_heavy_rider
   - paper250_hands_on
+  - paper250_rider_lean
+  - paper250_engine
+  - sel2004_locked_rider
 
 # Calibration of paper250 to the paper's targets (docs/calibration.md).
 # The fit (about 40 s on one core) writes results/calibration/ and the overlay

@@ -1,14 +1,19 @@
 # Suzuki GSX-R1000 of Sharp, Evangelou & Limebeer, "Advances in the modelling of
 # motorcycle dynamics", Multibody System Dynamics 12 (2004) 251-283 (SEL2004).
-# Rider upper body locked to the main frame: both are chassis parts.
+# Rider upper body on a lean joint at the seat point, with SEL2004's passive
+# lean stiffness and damping (the block rider_upper_body); the main frame
+# carries the rider's lower body. params/variants/sel2004_locked_rider.yaml
+# locks the lean joint (rigid rider).
 # Transcriptions used (numbers only, no code): BPMinaker/EoM_samples
 # models/input_ex_GSXR.jl ("EoM"), TUMFTM/motorcycle_model Data/Group_*.xml
 # ("TUMFTM", written from its Data.xlsx). Source points there are (x, z up);
 # here z is down, so every z changes sign, and so does every I_xz (see below).
 name: sel2004
 description: >-
-  SEL2004 Suzuki GSX-R1000 with rigid rider (upper body locked to the main
-  frame). Geometry, masses, inertias and suspension from the EoM_samples
+  SEL2004 Suzuki GSX-R1000 with the rider's upper body leaning on the main
+  frame (revolute joint about the frame's x axis at the seat point p9, spring
+  380 N m/rad and damper 34 N m s/rad), the lower body rigid with the main
+  frame. Geometry, masses, inertias and suspension from the EoM_samples
   transcription of SEL2004; tyre Magic Formula coefficients, tyre carcass and
   twist values from the TUMFTM transcription. I_xz signs: both transcriptions
   give the tensor elements +3.691 (main frame) and -0.443 (upper body) in
@@ -32,14 +37,20 @@ chassis:
         yy: {value: 22.013, source: "SEL2004 I_m[2] (EoM input_ex_GSXR.jl)"}
         zz: {value: 14.982, source: "SEL2004 I_m[3] (EoM input_ex_GSXR.jl)"}
         xz: {value: -3.691, source: "SEL2004 P_m = +3.691 in x-forward z-up axes (EoM input_ex_GSXR.jl; TUMFTM Group_Frame.xml has the same sign for frame and lower body); sign flipped for SAE z-down (mass low at the front, high at the rear)"}
-    rider_upper_body:
-      mass: {value: 33.68, source: "SEL2004 rider upper body m_ub (EoM input_ex_GSXR.jl; TUMFTM Group_Frame.xml m_upper_body)"}
-      centre_of_mass: {value: [0.415, -1.14], source: "SEL2004 upper body centre of mass p10 (EoM input_ex_GSXR.jl), z sign changed"}
-      inertia:
-        xx: {value: 1.428, source: "SEL2004 I_ub[1] (EoM input_ex_GSXR.jl; TUMFTM T_upper_body)"}
-        yy: {value: 1.347, source: "SEL2004 I_ub[2] (EoM input_ex_GSXR.jl; TUMFTM T_upper_body)"}
-        zz: {value: 0.916, source: "SEL2004 I_ub[3] (EoM input_ex_GSXR.jl; TUMFTM T_upper_body)"}
-        xz: {value: 0.443, source: "SEL2004 P_ub = -0.443 in x-forward z-up axes (EoM input_ex_GSXR.jl; TUMFTM T_upper_body off-diagonal -0.443); sign flipped for SAE z-down (trunk leaning forward)"}
+
+# The rider's upper body on its lean joint (SEL2004: revolute joint between the
+# upper body and the main frame at the seat point p9, axis along the frame's x).
+rider_upper_body:
+  mass: {value: 33.68, source: "SEL2004 rider upper body m_ub (EoM input_ex_GSXR.jl; TUMFTM Group_Frame.xml m_upper_body)"}
+  centre_of_mass: {value: [0.415, -1.14], source: "SEL2004 upper body centre of mass p10 (EoM input_ex_GSXR.jl), z sign changed"}
+  inertia:
+    xx: {value: 1.428, source: "SEL2004 I_ub[1] (EoM input_ex_GSXR.jl; TUMFTM T_upper_body)"}
+    yy: {value: 1.347, source: "SEL2004 I_ub[2] (EoM input_ex_GSXR.jl; TUMFTM T_upper_body)"}
+    zz: {value: 0.916, source: "SEL2004 I_ub[3] (EoM input_ex_GSXR.jl; TUMFTM T_upper_body)"}
+    xz: {value: 0.443, source: "SEL2004 P_ub = -0.443 in x-forward z-up axes (EoM input_ex_GSXR.jl; TUMFTM T_upper_body off-diagonal -0.443); sign flipped for SAE z-down (trunk leaning forward)"}
+  lean_axis_point: {value: [0.364, -0.8438], source: "SEL2004 rider attachment (seat) point p9 where the upper body joins the main frame (EoM input_ex_GSXR.jl \"Seat\"; TUMFTM Group_Frame.xml joint_rider = p9 - p10), z sign changed"}
+  lean_stiffness: {value: 380.0, source: "SEL2004 rider lean stiffness 380 N m/rad (TUMFTM Group_Frame.xml rider_lean)"}
+  lean_damping: {value: 34.0, source: "SEL2004 rider lean damping 34 N m s/rad (TUMFTM Group_Frame.xml rider_lean)"}
 
 swingarm:
   pivot: {value: [0.549, -0.3608], source: "SEL2004 swing arm pivot p11 (EoM input_ex_GSXR.jl), z sign changed"}

@@ -30,6 +30,13 @@ def sel2004() -> NumericModel:
 
 
 @pytest.fixture(scope="session")
+def sel2004_locked_rider() -> NumericModel:
+    """SEL2004 with the rider's lean joint locked (the rigid-rider machine)."""
+    overlay = PARAMS / "variants" / "sel2004_locked_rider.yaml"
+    return build_model(mozzi.load_parameters(PARAMS / "sel2004.yaml", overlay))
+
+
+@pytest.fixture(scope="session")
 def paper250() -> NumericModel:
     """Numeric model of the paper-like 250cc set."""
     return _model("paper250")

@@ -89,8 +89,11 @@ NOT_COVERED: dict[tuple[str, str, float, str], str] = {
 
 
 @pytest.fixture(scope="module")
-def models(paper250, sel2004):  # noqa: ANN001, ANN201
-    return {"paper250": paper250, "sel2004": sel2004}
+def models(paper250, sel2004_locked_rider):  # noqa: ANN001, ANN201
+    # sel2004 with a rigid rider: the reconstruction reads the chassis as the
+    # vehicle (with the rider's lean free, its road-plane cross points of weave and
+    # wobble at 10 m/s miss by 0.047 and 0.041 m)
+    return {"paper250": paper250, "sel2004": sel2004_locked_rider}
 
 
 def _eigenvector_route(nm) -> tuple[pd.DataFrame, pd.DataFrame, list]:  # noqa: ANN001

@@ -42,7 +42,7 @@ def test_euler_rate_inverse_matches_sympy() -> None:
 
 def test_mass_matrix_symmetric_positive_definite(sel2004) -> None:  # noqa: ANN001
     gen = model.generated_module()
-    q = np.zeros(12, dtype=complex)
+    q = np.zeros(len(model.COORDINATES), dtype=complex)
     q[6], q[7], q[8], q[11] = 0.2, 0.05, -0.02, 0.01
     M = gen.mass_matrix(q, sel2004.p).real
     np.testing.assert_allclose(M, M.T, rtol=0, atol=1e-12)

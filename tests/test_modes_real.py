@@ -6,6 +6,9 @@ of :mod:`mozzi.modes`): on both motorcycle sets the hops are overdamped (real
 roots) and end at high speed where they couple with the longitudinal tyre
 slip; on paper250 the weave name passes from the low-speed pair to the pair
 born from capsize and rear wobble near 20 m/s, where the two frequencies meet.
+On sel2004, whose rider leans, the weave passes near 20 m/s from the
+low-speed pair to the pair of the rider's lean: the two veer apart (0.8 and
+2.6 Hz there), and the low-speed pair goes on as the lean mode near 1 Hz.
 """
 
 from __future__ import annotations
@@ -79,7 +82,8 @@ def test_continuity_of_named_modes(which, sel_sweep, p250_sweep):
     sweep = sel_sweep if which == "sel" else p250_sweep
     for mode in sweep.named_modes:
         _connected_or_handover(sweep, mode)
-        assert not mode.jumps, mode.label
+        lean_veering = which == "sel" and mode.name == "weave"  # see the module doc
+        assert mode.jumps == ((20.0,) if lean_veering else ()), mode.label
         present = np.flatnonzero(mode.present)
         # one contiguous run, except capsize (may merge into weave and come back)
         if mode.name != "capsize":
@@ -90,7 +94,10 @@ def test_continuity_of_named_modes(which, sel_sweep, p250_sweep):
             assert np.all(np.diff(f) <= 1e-9), mode.label
             continue
         # smooth (weave veers steeply near 20 m/s): no jump of a few Hz
-        assert np.all(np.abs(np.diff(f)) < 1.0), (mode.label, np.abs(np.diff(f)).max())
+        steps = np.abs(np.diff(f))
+        if lean_veering:  # 0.8 -> 2.6 Hz at the jump
+            steps = np.delete(steps, int(np.flatnonzero(SPEEDS[present] == 20.0)[0]) - 1)
+        assert np.all(steps < 1.0), (mode.label, steps.max())
 
 
 @pytest.mark.parametrize("which", ["sel", "p250"])
@@ -111,10 +118,11 @@ def test_out_of_plane_modes(which, sel_sweep, p250_sweep):
     assert np.any(rear.present & (rear.eigenvalue.imag == 0))  # stops oscillating
 
 
-def test_weave_handover_on_paper250(p250_sweep, sel_sweep):
+def test_weave_handover_on_paper250(p250_sweep, sel_sweep, sel2004_locked_rider):
     weave = p250_sweep.mode("weave")
     assert len(weave.handovers) == 1 and 18.0 <= weave.handovers[0] <= 22.0
-    assert not sel_sweep.mode("weave").handovers  # one branch on SEL2004
+    assert not _sweep(sel2004_locked_rider).mode("weave").handovers  # rigid rider: one branch
+    assert sel_sweep.mode("weave").handovers == (20.0,)  # the rider's lean (module doc)
 
 
 @pytest.mark.parametrize("which", ["sel", "p250"])

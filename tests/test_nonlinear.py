@@ -151,9 +151,9 @@ def steady_turn_roll(
     return float(phi)
 
 
-#: Steady turn of sel2004: 30 N m of steering torque from 20 m/s, with the drive
-#: torque raised by 20.8 N m (found by a secant search so that the speed settles,
-#: at 20.1 m/s: the tyres' cornering drag). After 8 s: roll 15.57 degrees, yaw rate
+#: Steady turn of sel2004 (rider's lean locked): 30 N m of steering torque from 20 m/s,
+#: with the drive torque raised by 20.8 N m (found by a secant search so that the speed
+#: settles, at 20.1 m/s: the tyres' cornering drag). After 8 s: roll 15.57 degrees, yaw rate
 #: 0.115 rad/s, steer 0.13 degrees, speed change 3.6e-4 m/s^2, roll rate 3e-7 rad/s.
 TURN_SPEED = 20.0
 TURN_STEER_TORQUE = 30.0
@@ -166,7 +166,7 @@ TURN_EXTRA_DRIVE = 20.8
 TURN_RTOL = 5e-3
 
 
-def test_steady_turn_under_steering_torque(sel2004) -> None:  # noqa: ANN001
+def test_steady_turn_under_steering_torque(sel2004_locked_rider) -> None:  # noqa: ANN001
     """A right steering torque countersteers into a steady left turn at 15 degrees of roll.
 
     The roll equals that of the moment balance about the contact line
@@ -175,6 +175,7 @@ def test_steady_turn_under_steering_torque(sel2004) -> None:  # noqa: ANN001
     height under the centre of mass is the interpolation by the load split),
     and the gyroscopic moment of the wheels.
     """
+    sel2004 = sel2004_locked_rider  # a rigid rider: the balance treats one body
     op = mozzi.trim(sel2004, TURN_SPEED)
     t = np.linspace(0.0, 8.0, 801)
     sim = simulate(
@@ -224,7 +225,8 @@ def test_steady_turn_under_steering_torque(sel2004) -> None:  # noqa: ANN001
 
 
 @pytest.mark.parametrize("start", [0.2, 1.0])
-def test_an_input_is_honoured_wherever_it_starts(sel2004, start):
+def test_an_input_is_honoured_wherever_it_starts(sel2004_locked_rider, start):
+    sel2004 = sel2004_locked_rider  # the rigid rider: the recorded peak below
     # From a steady state an adaptive integrator takes long steps; a pulse starting
     # after the first step used to be stepped over (zero response). The response to
     # a pulse at `start` is the response to a pulse at 0, delayed (time invariance).

@@ -53,8 +53,9 @@ def test_sources_and_parts() -> None:
     params = load_parameters(PARAMS / "sel2004.yaml")
     assert "chassis.parts.main_frame.mass" in params.sources
     assert "tyres.front.lateral.pKy1" in params.sources
-    assert set(params.chassis_parts) == {"main_frame", "rider_upper_body"}
-    assert params.chassis.mass == pytest.approx(165.13 + 33.68)
+    assert set(params.chassis_parts) == {"main_frame"}  # the upper body leans: its own block
+    assert params.chassis.mass == pytest.approx(165.13)
+    assert params.rider_upper_body.body.mass == pytest.approx(33.68)
 
 
 def test_chassis_combination_parallel_axis() -> None:
@@ -132,7 +133,7 @@ def test_overlay_file_and_adding_a_part(tmp_path: Path) -> None:
     }
     overlay.write_text(yaml.safe_dump({"chassis": {"parts": {"luggage": part}}}))
     params = load_parameters(PARAMS / "sel2004.yaml", overlay=overlay)
-    assert set(params.chassis_parts) == {"main_frame", "rider_upper_body", "luggage"}
+    assert set(params.chassis_parts) == {"main_frame", "luggage"}
 
 
 def test_overlay_errors_name_both_files(tmp_path: Path) -> None:
@@ -263,12 +264,12 @@ def test_caster_range(tmp_path: Path, caster: float) -> None:
 
 def test_geometry_that_makes_no_machine(tmp_path: Path) -> None:
     content = _content("sel2004")
-    content["chassis"]["parts"]["rider_upper_body"]["centre_of_mass"]["value"] = [0.4, 0.2]
+    content["rider_upper_body"]["centre_of_mass"]["value"] = [0.4, 0.2]
     content["rear_wheel"]["centre"]["value"] = [0.0, 0.0]
     content["swingarm"]["pivot"]["value"] = [-0.1, -0.36]
     content["front_frame"]["twist_axis_direction"]["value"] = [0.0, 0.0]
     text = _errors(tmp_path, content)
-    assert "chassis.parts.rider_upper_body.centre_of_mass: point below the road" in text
+    assert "rider_upper_body.centre_of_mass: point below the road" in text
     assert "rear_wheel.centre: wheel centre must be above the road" in text
     assert "swingarm.pivot: pivot must be ahead of the rear axle" in text
     assert "front_frame.twist_axis_direction: must not be the zero vector" in text

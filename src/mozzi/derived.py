@@ -127,8 +127,11 @@ def _steering_axis(params: Parameters) -> tuple[Point, Point, Point]:
 
 
 def vehicle_bodies(params: Parameters) -> list[RigidBody]:
-    """Every rigid body of vehicle and rider: chassis (with the rider), swingarm, wheels, fork."""
-    return [
+    """Every rigid body of vehicle and rider: chassis (with the rider), swingarm, wheels, fork.
+
+    The rider's leaning upper body, when the set has one, is a body of its own.
+    """
+    bodies = [
         params.chassis,
         params.swingarm,
         _wheel_body(params.rear_wheel),
@@ -136,6 +139,9 @@ def vehicle_bodies(params: Parameters) -> list[RigidBody]:
         params.lower_fork,
         _wheel_body(params.front_wheel),
     ]
+    if params.rider_upper_body is not None:  # the leaning upper body, apart from the chassis
+        bodies.append(params.rider_upper_body.body)
+    return bodies
 
 
 def radii_of_gyration(whole: RigidBody) -> dict[str, float]:

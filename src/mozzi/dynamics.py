@@ -21,6 +21,7 @@ import numpy as np
 from mozzi import model as eom
 from mozzi import tyre
 from mozzi.derived import derived_quantities
+from mozzi.inertia import Inertia, RigidBody
 from mozzi.jit import njit, refresh_cache
 from mozzi.tyre import TYRE_FIELDS, tyre_vector, wheel_load
 
@@ -58,8 +59,10 @@ JOINT_FIELDS: tuple[str, ...] = (
     "steering_damper",  # N m s/rad
     "arms_stiffness",  # N m/rad, hands on the handlebar (0: hands off)
     "arms_damping",  # N m s/rad, hands on the handlebar
+    "rider_lean_stiffness",  # N m/rad, rider upper body on the chassis
+    "rider_lean_damping",  # N m s/rad
 )
-LOCKABLE = {"swingarm": 7, "fork": 8, "twist": 11}
+LOCKABLE = {name: eom.DOF[name] for name in ("swingarm", "fork", "twist", "rider_lean")}
 
 
 @dataclass(frozen=True)
@@ -77,7 +80,7 @@ class NumericModel:
     joints : ndarray
         Joint vector (:data:`JOINT_FIELDS`), preloads included.
     free : ndarray of int
-        Indices of the free degrees of freedom (0..11).
+        Indices of the free degrees of freedom (0 .. N_DOF - 1).
     lag : ndarray of int
         Indices of the active relaxation states (0..3).
     static_loads : tuple of float
@@ -162,7 +165,23 @@ def parameter_vector(params: object) -> np.ndarray:
         values["Iu_zz"] += inertia * e_z * e_z
         values["Iu_xz"] += inertia * e_x * e_z
     values |= wheel("r", pr.rear_wheel) | wheel("f", pr.front_wheel)
+    values |= _element_values(pr)
     return np.array([float(values[name]) for name in eom.PARAMETER_NAMES])
+
+
+def _element_values(params: object) -> dict[str, float]:
+    """Parameters of the optional rider upper body and engine (zero inertia when absent)."""
+    rider, engine = params.rider_upper_body, params.engine
+    point = rider.lean_axis_point if rider else params.saddle_point
+    body = rider.body if rider else RigidBody(0.0, point, Inertia(0.0, 0.0, 0.0, 0.0))
+    values = {"x_rl": point[0], "z_rl": point[1], "m_rb": body.mass}
+    values |= {"x_rb": body.centre_of_mass[0], "z_rb": body.centre_of_mass[1]}
+    values |= {f"Irb_{k}": getattr(body.inertia, k) for k in ("xx", "yy", "zz", "xz")}
+    axis = engine.spin_axis if engine else (0.0, 1.0, 0.0)
+    values |= dict(zip(("e_x", "e_y", "e_z"), axis, strict=True))
+    values["Ie_spin"] = engine.spin_inertia if engine else 0.0
+    values["n_e"] = engine.speed_ratio if engine else 0.0
+    return values
 
 
 @njit(cache=True)
@@ -179,11 +198,11 @@ def _attitude(yaw, roll, pitch):  # noqa: ANN001, ANN202
 
 @njit(cache=True)
 def derivative_batch(Q, U, L, inputs, M, f, kin, rear_tyre, front_tyre, joints, free, lag):  # noqa: ANN001, ANN201
-    """State derivative for each row of a batch (full 12-DOF arrays).
+    """State derivative for each row of a batch (full arrays of all N_DOF DOFs).
 
     Parameters
     ----------
-    Q, U : ndarray (n, 12)
+    Q, U : ndarray (n, N_DOF)
         Coordinates and speeds (locked joints at their reference value, 0).
     L : ndarray (n, 4)
         Relaxation states (inactive ones ignored).
@@ -200,16 +219,16 @@ def derivative_batch(Q, U, L, inputs, M, f, kin, rear_tyre, front_tyre, joints, 
     -------
     Qd, Ud, Ld : ndarray
         Derivatives (zero for locked joints and inactive lags).
-    gen_force : ndarray (n, 12)
+    gen_force : ndarray (n, N_DOF)
         Total generalised force (``M du/dt`` for the free DOFs).
     extra : ndarray (n, 5)
         Rear and front normal loads, chassis angular velocity in ground axes.
     """
-    n = Q.shape[0]
-    Qd = np.zeros((n, 12), dtype=np.complex128)
-    Ud = np.zeros((n, 12), dtype=np.complex128)
+    n, ndof = Q.shape
+    Qd = np.zeros((n, ndof), dtype=np.complex128)
+    Ud = np.zeros((n, ndof), dtype=np.complex128)
     Ld = np.zeros((n, 4), dtype=np.complex128)
-    gen = np.zeros((n, 12), dtype=np.complex128)
+    gen = np.zeros((n, ndof), dtype=np.complex128)
     extra = np.zeros((n, 5), dtype=np.complex128)
     nf = free.shape[0]
     for i in range(n):
@@ -225,15 +244,15 @@ def derivative_batch(Q, U, L, inputs, M, f, kin, rear_tyre, front_tyre, joints, 
         Qd[i, 3] = yaw_rate
         Qd[i, 4] = roll_rate
         Qd[i, 5] = wy - yaw_rate * np.sin(q[4])
-        Qd[i, 6:12] = u[6:12]
+        Qd[i, 6:] = u[6:]
         extra[i, 2:5] = R @ u[3:6]
 
         g = f[i].copy()
         position = q[0:3]
         for w in range(2):
             k = kin[i, w]  # layout: mozzi.model.KIN_* (chassis axes)
-            jv = np.ascontiguousarray(k[:, 2:14])
-            jw = np.ascontiguousarray(k[:, 14:26])
+            jv = np.ascontiguousarray(k[:, 2 : 2 + ndof])
+            jw = np.ascontiguousarray(k[:, 2 + ndof : 2 + 2 * ndof])
             centre = position + R @ np.ascontiguousarray(k[:, 0])
             axis = R @ np.ascontiguousarray(k[:, 1])
             v_c = R @ (jv @ u)
@@ -256,6 +275,7 @@ def derivative_batch(Q, U, L, inputs, M, f, kin, rear_tyre, front_tyre, joints, 
         g[8] += -joints[3] * q[8] - joints[4] * u[8] + joints[5]
         g[9] += -inputs[i, 1]  # positive drive torque accelerates forward (spin < 0)
         g[11] += -joints[6] * q[11] - joints[7] * u[11]
+        g[12] += -joints[11] * q[12] - joints[12] * u[12]  # rider lean
         gen[i] = g
         Mf = np.empty((nf, nf), dtype=np.complex128)
         gf = np.empty(nf, dtype=np.complex128)
@@ -290,11 +310,11 @@ class Evaluation:
 
 
 def expand(nm: NumericModel, x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Full 12-DOF coordinates, speeds and 4 lags from a batch of state vectors."""
+    """Coordinates and speeds of every DOF and the 4 lags from a batch of state vectors."""
     x = np.atleast_2d(x).astype(np.complex128)
     n, nf = x.shape[0], len(nm.free)
-    Q = np.zeros((n, 12), dtype=np.complex128)
-    U = np.zeros((n, 12), dtype=np.complex128)
+    Q = np.zeros((n, eom.N_DOF), dtype=np.complex128)
+    U = np.zeros((n, eom.N_DOF), dtype=np.complex128)
     L = np.zeros((n, 4), dtype=np.complex128)
     Q[:, nm.free] = x[:, :nf]
     U[:, nm.free] = x[:, nf : 2 * nf]
@@ -356,6 +376,7 @@ def build_model(params: object) -> NumericModel:
     ]
     lever = params.swingarm_pivot[0] - params.rear_wheel.centre[0]
     arms = params.rider_arms
+    rider = params.rider_upper_body
     joints = np.array(
         [
             params.rear_wheel_rate * lever**2,
@@ -369,10 +390,14 @@ def build_model(params: object) -> NumericModel:
             params.steering_damper,
             arms.steer_stiffness if arms else 0.0,
             arms.steer_damping if arms else 0.0,
+            rider.lean_stiffness if rider else 0.0,
+            rider.lean_damping if rider else 0.0,
         ]
     )
-    locked = {LOCKABLE[name] for name in params.locked}
-    free = np.array([i for i in range(12) if i not in locked], dtype=np.int64)
+    # without an upper body its (massless) lean joint is locked
+    absent = set() if rider else {LOCKABLE["rider_lean"]}
+    locked = {LOCKABLE[name] for name in params.locked} | absent
+    free = np.array([i for i in range(eom.N_DOF) if i not in locked], dtype=np.int64)
     sigmas = [
         params.rear_tyre.lateral_relaxation_length,
         params.front_tyre.lateral_relaxation_length,
@@ -397,7 +422,7 @@ def build_model(params: object) -> NumericModel:
         rear_tyre=probe_tyres[0],
         front_tyre=probe_tyres[1],
         joints=joints,
-        free=np.arange(12, dtype=np.int64),
+        free=np.array([i for i in range(eom.N_DOF) if i not in absent], dtype=np.int64),
         lag=lag,
         static_loads=loads,
         reference_wheel_z=(0.0, 0.0),

@@ -2,23 +2,33 @@
 
 The equations of motion are derived once with Kane's method, written with
 sympy matrices (partial velocities as Jacobians, every vector resolved in
-chassis axes), for a machine of six rigid bodies and a massless steering head:
+chassis axes), for a machine of seven rigid bodies, a spinning engine and a
+massless steering head:
 
 ======================  ==================================================
-chassis                 rear frame with the rider rigidly attached (Section 2)
+chassis                 rear frame with the rider rigidly attached (Section 2),
+                        less the upper body where the set has one
 swingarm                pivoted on the chassis (rear suspension)
 rear wheel              axisymmetric, spins on the swingarm
 upper fork              steered, mounted on the front-frame twist joint
 lower fork              slides along the steering axis (front suspension)
 front wheel             axisymmetric, spins on the lower fork
+rider upper body        leans on the chassis about a longitudinal axis
+engine                  rotating parts (crankshaft and parts geared to it):
+                        polar inertia only, spin geared to the rear wheel
 ======================  ==================================================
 
-and twelve degrees of freedom (paper, eq. 3): the saddle-point position
-``x, y, z`` in the ground frame, chassis ``yaw, roll, pitch`` (SAE yaw-roll-pitch
-sequence), ``steer``, ``swingarm`` angle, ``fork`` travel, the two wheel ``spin``
-angles and the front-frame lateral bending/torsion ``twist`` (a revolute joint
-between the chassis and the steering head whose axis and location are
-parameters).  SAE axes everywhere: x forward, y right, z down.
+and thirteen degrees of freedom: the twelve of the paper's eq. (3), the
+saddle-point position ``x, y, z`` in the ground frame, chassis ``yaw, roll,
+pitch`` (SAE yaw-roll-pitch sequence), ``steer``, ``swingarm`` angle, ``fork``
+travel, the two wheel ``spin`` angles and the front-frame lateral
+bending/torsion ``twist`` (a revolute joint between the chassis and the
+steering head whose axis and location are parameters), and the ``rider_lean``
+of the upper body (a revolute joint about the chassis x axis through a point
+near the saddle, as in Sharp, Evangelou & Limebeer 2004). A parameter set
+without a rider upper body gives it zero mass and inertia and locks its joint,
+so the rider stays lumped in the chassis; one without an engine gives the engine
+zero inertia. SAE axes everywhere: x forward, y right, z down.
 
 Choices that keep the expressions small:
 
@@ -58,15 +68,17 @@ from mozzi.outputs import write_text
 #: Names of the generalised coordinates, in state order (docs/interfaces.md).
 COORDINATES: tuple[str, ...] = (
     "x", "y", "z", "yaw", "roll", "pitch", "steer", "swingarm", "fork",
-    "rear_spin", "front_spin", "twist",
+    "rear_spin", "front_spin", "twist", "rider_lean",
 )  # fmt: skip
 #: Names of the generalised speeds, in state order.
 SPEEDS: tuple[str, ...] = (
     "u_x", "u_y", "u_z", "omega_x", "omega_y", "omega_z", "steer_rate", "swingarm_rate",
-    "fork_rate", "rear_spin_rate", "front_spin_rate", "twist_rate",
+    "fork_rate", "rear_spin_rate", "front_spin_rate", "twist_rate", "rider_lean_rate",
 )  # fmt: skip
 #: Index of each coordinate (and of its speed) by name.
 DOF: dict[str, int] = {name: i for i, name in enumerate(COORDINATES)}
+#: Number of degrees of freedom.
+N_DOF = len(COORDINATES)
 
 #: Names of the symbolic parameters, in the order of the parameter vector ``p``.
 PARAMETER_NAMES: tuple[str, ...] = (
@@ -91,6 +103,11 @@ PARAMETER_NAMES: tuple[str, ...] = (
     "x_f", "z_f", "m_f", "If_spin", "If_diam",
     # aerodynamics: 0.5 rho C_D A, 0.5 rho C_L A, centre of pressure
     "drag_coefficient", "lift_coefficient", "x_a", "z_a",
+    # rider upper body on the lean joint (axis along chassis x through (x_rl, z_rl))
+    "m_rb", "x_rb", "z_rb", "Irb_xx", "Irb_yy", "Irb_zz", "Irb_xz", "x_rl", "z_rl",
+    # engine rotating parts: polar inertia, unit spin axis (chassis axes), speed ratio
+    # to the rear wheel's spin rate relative to the swingarm
+    "Ie_spin", "e_x", "e_y", "e_z", "n_e",
 )  # fmt: skip
 
 #: Layout of the wheel-kinematics array returned by the generated code, all in
@@ -100,8 +117,10 @@ PARAMETER_NAMES: tuple[str, ...] = (
 #: ``w = 0`` rear, ``1`` front. (:mod:`mozzi.dynamics` rotates them to the ground.)
 KIN_CENTRE = 0
 KIN_AXIS = 1
-KIN_JV = slice(2, 14)
-KIN_JW = slice(14, 26)
+KIN_JV = slice(2, 2 + N_DOF)
+KIN_JW = slice(2 + N_DOF, 2 + 2 * N_DOF)
+#: Columns of one wheel's kinematics block.
+KIN_WIDTH = 2 + 2 * N_DOF
 
 
 @dataclass(frozen=True)
@@ -113,11 +132,11 @@ class SymbolicModel:
     q, u, p : list of sympy symbols
         Coordinates, speeds and parameters in vector order.
     mass_matrix : sympy.Matrix
-        12 x 12, depends on the joint coordinates only.
+        N x N (``N = N_DOF``), depends on the joint coordinates only.
     forcing : sympy.Matrix
-        12, gravity, aerodynamics, inertial velocity terms (no tyres, no joints).
+        N, gravity, aerodynamics, inertial velocity terms (no tyres, no joints).
     wheels : sympy.Matrix
-        2 x 3 x 26 flattened to (6, 26): see ``KIN_*``.
+        2 x 3 x KIN_WIDTH flattened to (6, KIN_WIDTH): see ``KIN_*``.
     seconds : float
         Time taken by the derivation.
     """
@@ -167,13 +186,13 @@ def derive() -> SymbolicModel:
     import sympy as sm
 
     start = time.perf_counter()
-    q = list(sm.symbols("q0:12"))
-    u = list(sm.symbols("u0:12"))
+    q = list(sm.symbols(f"q0:{N_DOF}"))
+    u = list(sm.symbols(f"u0:{N_DOF}"))
     p = list(sm.symbols(" ".join(PARAMETER_NAMES)))
     P = dict(zip(PARAMETER_NAMES, p, strict=True))
-    _, _, _, yaw, roll, pitch, steer, swing, fork, _, _, twist = q
+    _, _, _, yaw, roll, pitch, steer, swing, fork, _, _, twist, lean = q
     ux, uy, uz, wx, wy, wz = u[:6]
-    joint_q = [steer, swing, fork, q[9], q[10], twist]
+    joint_q = [steer, swing, fork, q[9], q[10], twist, lean]
     joint_u = u[6:]
     zero = sm.zeros(3, 1)
 
@@ -188,6 +207,7 @@ def derive() -> SymbolicModel:
     steer_axis_T = sm.Matrix([sm.sin(P["caster"]), 0, sm.cos(P["caster"])])  # downwards
     R_fork = R_twist * _axis_rotation(tuple(steer_axis_T), steer)
     steer_axis = R_twist * steer_axis_T  # steering axis, chassis axes
+    R_lean = _axis_rotation((1, 0, 0), lean)  # rider upper body, positive leans right
 
     # Positions from the saddle point, chassis axes.
     pivot = design(P["x_p"], P["z_p"])
@@ -201,6 +221,9 @@ def derive() -> SymbolicModel:
     def on_fork(origin: object, x: object, z: object) -> object:
         return origin + R_fork * (design(x, z) - design(P["x_h"], P["z_h"]))
 
+    lean_point = design(P["x_rl"], P["z_rl"])
+    upper_body_cm = lean_point + R_lean * (design(P["x_rb"], P["z_rb"]) - lean_point)
+
     # Angular velocities relative to the chassis, chassis axes.
     w_swing = sm.Matrix([0, joint_u[1], 0])
     w_twist = joint_u[5] * sm.Matrix([P["t_x"], 0, P["t_z"]])
@@ -208,6 +231,11 @@ def derive() -> SymbolicModel:
     spin_rear = R_swing[:, 1]
     spin_front = R_fork[:, 1]
     w_chassis = sm.Matrix([wx, wy, wz])
+    w_lean = sm.Matrix([joint_u[6], 0, 0])
+    # Engine rotating parts (Cossalter, Motorcycle Dynamics, gyroscopic effects of the
+    # engine): spin relative to the chassis = speed ratio x the rear wheel's spin rate.
+    engine_axis = sm.Matrix([P["e_x"], P["e_y"], P["e_z"]])
+    w_engine = P["n_e"] * joint_u[3] * engine_axis
 
     def inertia(prefix: str) -> object:
         return sm.Matrix(
@@ -234,6 +262,10 @@ def derive() -> SymbolicModel:
          inertia("Il")),
         ("front_wheel", P["m_f"], on_fork(slider, P["x_f"], P["z_f"]),
          w_fork + joint_u[4] * spin_front, R_fork, wheel_inertia(P["If_spin"], P["If_diam"])),
+        ("rider_upper_body", P["m_rb"], upper_body_cm, w_lean, R_lean, inertia("Irb")),
+        # massless (its mass is in the chassis): only the polar inertia about its axis
+        ("engine", sm.S.Zero, zero, w_engine, sm.eye(3),
+         P["Ie_spin"] * engine_axis * engine_axis.T),
     ]  # fmt: skip
 
     def velocity(r: object) -> object:
@@ -250,8 +282,8 @@ def derive() -> SymbolicModel:
     R = R * _axis_rotation((0, 1, 0), pitch)  # columns: chassis axes in ground axes
     down = R.T * sm.Matrix([0, 0, 1])
 
-    mass_matrix = sm.zeros(12, 12)
-    forcing = sm.zeros(12, 1)
+    mass_matrix = sm.zeros(N_DOF, N_DOF)
+    forcing = sm.zeros(N_DOF, 1)
     for _, mass, r_cm, w_rel, rot, body_inertia in bodies:
         v = velocity(r_cm)
         w = w_chassis + w_rel
@@ -398,20 +430,20 @@ def generate_source(model: SymbolicModel) -> str:
             "mass_matrix",
             {"q": model.q, "p": model.p},
             [("M", model.mass_matrix)],
-            {"M": (12, 12)},
+            {"M": (N_DOF, N_DOF)},
             symmetric=True,
         ),
         _function_source(
             "forcing",
             {"q": model.q, "u": model.u, "p": model.p},
             [("f", forcing)],
-            {"f": (12,)},
+            {"f": (N_DOF,)},
         ),
         _function_source(
             "wheel_kinematics",
             {"q": model.q, "p": model.p},
             [("rear", wheels_3d[0]), ("front", wheels_3d[1])],
-            {"rear": (3, 26), "front": (3, 26)},
+            {"rear": (3, KIN_WIDTH), "front": (3, KIN_WIDTH)},
         ),
     ]
     batch = (
@@ -419,9 +451,9 @@ def generate_source(model: SymbolicModel) -> str:
         "def eom_batch(Q, U, p):\n"
         '    """Mass matrix, forcing and wheel kinematics for each row of Q, U."""\n'
         "    n = Q.shape[0]\n"
-        "    M = np.zeros((n, 12, 12), dtype=np.complex128)\n"
-        "    f = np.zeros((n, 12), dtype=np.complex128)\n"
-        "    kin = np.zeros((n, 2, 3, 26), dtype=np.complex128)\n"
+        f"    M = np.zeros((n, {N_DOF}, {N_DOF}), dtype=np.complex128)\n"
+        f"    f = np.zeros((n, {N_DOF}), dtype=np.complex128)\n"
+        f"    kin = np.zeros((n, 2, 3, {KIN_WIDTH}), dtype=np.complex128)\n"
         "    for i in range(n):\n"
         "        M[i] = mass_matrix(Q[i], p)\n"
         "        f[i] = forcing(Q[i], U[i], p)\n"

@@ -19,7 +19,7 @@ import jsonschema
 from mozzi.inertia import INERTIA_RTOL, Inertia, inertia_problems
 
 #: Joints that a parameter set may hold rigid.
-LOCKABLE_JOINTS: frozenset[str] = frozenset({"swingarm", "fork", "twist"})
+LOCKABLE_JOINTS: frozenset[str] = frozenset({"swingarm", "fork", "twist", "rider_lean"})
 
 #: Package data this module reads.
 PACKAGE_DATA: tuple[str, ...] = ("schemas/parameters.schema.json",)
@@ -210,6 +210,35 @@ def _tyre_problems(where: str, tyre: Mapping[str, Any], wheel_radius: float) -> 
     return out
 
 
+def _element_problems(content: Mapping[str, Any]) -> list[str]:
+    """Problems of the optional rider upper body (lean joint) and engine blocks."""
+    out: list[str] = []
+    rider = content.get("rider_upper_body")
+    if rider is not None:
+        out += _body_problems("rider_upper_body", rider)
+        if not _v(rider["mass"]) > 0.0:
+            out.append(f"rider_upper_body.mass: must be > 0 (got {_v(rider['mass'])!r})")
+        out += _point_problems("rider_upper_body.lean_axis_point", _v(rider["lean_axis_point"]))
+        out += _positive(
+            "rider_upper_body.lean_stiffness",
+            _v(rider["lean_stiffness"]),
+            strict="rider_lean" not in content["locked"],
+        )
+        out += _positive("rider_upper_body.lean_damping", _v(rider["lean_damping"]), strict=False)
+    engine = content.get("engine")
+    if engine is not None:
+        out += _positive("engine.spin_inertia", _v(engine["spin_inertia"]), strict=False)
+        x, y, z = _v(engine["spin_axis"])
+        if math.sqrt(x * x + y * y + z * z) == 0.0:
+            out.append("engine.spin_axis: must not be the zero vector")
+        elif y != 0.0 and (x != 0.0 or z != 0.0):
+            out.append(
+                f"engine.spin_axis: must be lateral [0, y, 0] or in the plane of symmetry "
+                f"[x, 0, z] (got {[x, y, z]!r})"
+            )
+    return out
+
+
 def semantic_problems(content: Mapping[str, Any], stem: str) -> list[str]:
     """Return ``field: problem`` messages for a structurally valid content."""
     out: list[str] = []
@@ -290,6 +319,7 @@ def semantic_problems(content: Mapping[str, Any], stem: str) -> list[str]:
     out += _positive("steering_damper", _v(content["steering_damper"]), strict=False)
     for key, value in content.get("rider_arms", {}).items():
         out += _positive(f"rider_arms.{key}", _v(value), strict=False)
+    out += _element_problems(content)
 
     out += _tyre_problems("tyres.rear", content["tyres"]["rear"], -rear_c[1])
     out += _tyre_problems("tyres.front", content["tyres"]["front"], -front_c[1])

@@ -35,11 +35,13 @@ from mozzi.parameter_checks import schema_problems, semantic_problems
 
 __all__ = [
     "Aligning",
+    "Engine",
     "Inertia",
     "LateralMF",
     "LongitudinalMF",
     "ParameterError",
     "Parameters",
+    "RiderUpperBody",
     "RigidBody",
     "Tyre",
     "Wheel",
@@ -124,6 +126,39 @@ class RiderArms:
 
 
 @dataclass(frozen=True)
+class RiderUpperBody:
+    """The rider's upper body, leaning on the chassis about a longitudinal axis.
+
+    A revolute joint about the chassis x axis through ``lean_axis_point``
+    ``(x, z)``, with a torsional spring and damper (the rider's passive lean
+    stiffness and damping, Sharp, Evangelou & Limebeer 2004); ``body`` is the
+    upper body (mass, centre of mass, inertia about its centre). With it, the
+    chassis is the rear frame with the rest of the rider.
+    """
+
+    body: RigidBody
+    lean_axis_point: Point
+    lean_stiffness: float
+    lean_damping: float
+
+
+@dataclass(frozen=True)
+class Engine:
+    """Rotating parts of the engine: crankshaft and the parts geared to it.
+
+    ``spin_inertia`` (kg m^2) about the unit ``spin_axis`` (chassis axes, in
+    the plane of symmetry or lateral), spinning relative to the chassis at
+    ``speed_ratio`` times the rear wheel's spin rate relative to the swingarm
+    (> 0: turns like the wheels, < 0: counter-rotating). Massless: its mass is
+    part of the chassis.
+    """
+
+    spin_inertia: float
+    spin_axis: tuple[float, float, float]
+    speed_ratio: float
+
+
+@dataclass(frozen=True)
 class Aligning:
     """Aligning moment: pneumatic trail (m), its decay with slip (-), camber twist (m)."""
 
@@ -191,6 +226,8 @@ class Parameters:
     rider_arms: RiderArms | None
     sources: Mapping[str, str]
     _canonical: str = field(default="{}", repr=False, compare=False)
+    rider_upper_body: RiderUpperBody | None = None
+    engine: Engine | None = None
 
     def content_hash(self) -> str:
         """Return the sha256 (hex) of the canonical parsed content (after any overlay)."""
@@ -336,6 +373,29 @@ def _tyre(node: Mapping[str, Any]) -> Tyre:
     )
 
 
+def _rider_upper_body(node: Mapping[str, Any] | None) -> RiderUpperBody | None:
+    if node is None:
+        return None
+    return RiderUpperBody(
+        body=_body(node),
+        lean_axis_point=_point(node["lean_axis_point"]),
+        lean_stiffness=float(_v(node["lean_stiffness"])),
+        lean_damping=float(_v(node["lean_damping"])),
+    )
+
+
+def _engine(node: Mapping[str, Any] | None) -> Engine | None:
+    if node is None:
+        return None
+    axis = [float(c) for c in _v(node["spin_axis"])]
+    norm = math.sqrt(sum(c * c for c in axis))
+    return Engine(
+        spin_inertia=float(_v(node["spin_inertia"])),
+        spin_axis=(axis[0] / norm, axis[1] / norm, axis[2] / norm),
+        speed_ratio=float(_v(node["speed_ratio"])),
+    )
+
+
 def _build(content: Mapping[str, Any], path: Path) -> Parameters:
     parts = {name: _body(part) for name, part in content["chassis"]["parts"].items()}
     ff = content["front_frame"]
@@ -384,6 +444,8 @@ def _build(content: Mapping[str, Any], path: Path) -> Parameters:
         ),
         sources=MappingProxyType(sources),
         _canonical=json.dumps(content, sort_keys=True, separators=(",", ":"), allow_nan=False),
+        rider_upper_body=_rider_upper_body(content.get("rider_upper_body")),
+        engine=_engine(content.get("engine")),
     )
 
 

@@ -89,7 +89,9 @@ rule benchmark:
         "--out results/{wildcards.name}/benchmark > {log} 2>&1"
 
 
-COMPARED = [PAPER_SET] + [v for v in VARIANTS if v != PAPER_SET]
+# the variants of the paper set's base (a variant of another set is analysed, not compared)
+COMPARED = [PAPER_SET] + [v for v in VARIANTS
+                          if v != PAPER_SET and FILES[v].base == FILES[PAPER_SET].base]
 if CALIBRATED and CALIBRATION.get("in_comparison", True):
     COMPARED.append(CALIBRATED)
 

@@ -83,7 +83,10 @@ def plot_side_view(
 
     # Steering axis: from the road up to above the steer joint.
     ground = derived.steering_axis_ground_point
-    heights = [-b.centre_of_mass[1] for b in (*params.chassis_parts.values(), params.upper_fork)]
+    upper = [params.rider_upper_body.body] if params.rider_upper_body is not None else []
+    heights = [
+        -b.centre_of_mass[1] for b in (*params.chassis_parts.values(), *upper, params.upper_fork)
+    ]
     top = max(-params.steering_axis_point[1], -params.saddle_point[1], *heights) + 0.15
     s, c = math.sin(params.caster), math.cos(params.caster)
     length = top / c
@@ -134,6 +137,8 @@ def plot_side_view(
             "lower fork": params.lower_fork,
         }
     )
+    if params.rider_upper_body is not None:  # the leaning upper body, apart from the chassis
+        bodies["rider_upper_body"] = params.rider_upper_body.body
     for label, body in bodies.items():
         if body.mass > 0.0:
             _draw_com(ax, body.centre_of_mass, r_small, label.split(": ")[-1])

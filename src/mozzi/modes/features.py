@@ -224,7 +224,7 @@ def _out_of_plane_misfit(name: str, f: ModeFeatures) -> float:
             return inf
         return 3.0 * (1.0 - steer) + 2.0 * twist + max(0.0, 4.0 - freq)
     if name == "weave":
-        if f.lag_fraction >= 0.9:
+        if f.lag_fraction >= 0.9 or f.share("rider_lean") >= 0.75:  # the rider's lean mode
             return inf
         coupling = min(1.0, (f.share("yaw") + steer) / 0.25)
         rear_slip = f.lags.get("rear_lateral_slip", 0.0)
@@ -235,6 +235,7 @@ def _out_of_plane_misfit(name: str, f: ModeFeatures) -> float:
             + 2.0 * twist
             + max(0.0, freq - 4.0) / 4.0
             + 0.5 * (1.0 - coupling)
+            + 2.0 * max(0.0, f.share("rider_lean") - 0.5)
         )
     if name == "capsize":
         if osc or f.lag_fraction >= 0.9:
@@ -346,7 +347,8 @@ def group_name(f: ModeFeatures, context: NamingContext) -> str:
     In order: ``unnamed`` (no physical motion); ``cyclic`` |lambda| <
     zero_tolerance; ``frame_twist`` oscillatory and twist-dominated; ``tyre``
     |lambda| > fast_threshold or lag share > lag_dominance; ``out_of_plane``
-    (``frame_twist`` if twist-dominated) for an out-of-plane share >= 0.5;
+    (``frame_twist`` if twist-dominated, ``rider_lean`` if dominated by the
+    rider's lean) for an out-of-plane share >= 0.5;
     ``longitudinal`` x and wheel spins >= 50 %; ``tyre`` in-plane without
     suspension coordinates (vertical motion on the tyres alone); else
     ``in_plane``.
@@ -362,7 +364,9 @@ def group_name(f: ModeFeatures, context: NamingContext) -> str:
     if abs(lam) > opts.fast_threshold or f.lag_fraction > opts.lag_dominance:
         return "tyre"
     if f.out_of_plane >= 0.5:
-        return "frame_twist" if f.dominant == "twist" else "out_of_plane"
+        if f.dominant in ("twist", "rider_lean"):
+            return "frame_twist" if f.dominant == "twist" else "rider_lean"
+        return "out_of_plane"
     if f.share(*_LONGITUDINAL) >= 0.5:
         return "longitudinal"
     if not context.has_suspension:

@@ -34,6 +34,7 @@ COORDINATES: dict[str, tuple[str, str]] = {
     "rear_spin": ("in", "angle"),
     "front_spin": ("in", "angle"),
     "twist": ("out", "angle"),
+    "rider_lean": ("out", "angle"),
 }
 #: Tyre lag states: name -> plane.
 LAG_STATES: dict[str, str] = {
