@@ -4,9 +4,15 @@ Prints its figures (run: ``make bench`` or ``python benchmarks/bench_model.py``)
 
 1. symbolic derivation, code generation and the first (compiling) call, in a
    fresh process with an empty cache directory;
-2. trim + linearisation + eigenvalues at one speed (median over a sweep, each
+2. trim + linearisation + eigenvalues at one speed through the public API
+   (``mozzi.trim``, ``mozzi.linearise``; median over the 451 speeds below, each
    speed trimmed from the reference state, no warm start);
-3. a sweep of 451 speeds (5 to 50 m/s in 0.1 m/s steps), warm-started.
+3. the sweep of 451 speeds (5 to 50 m/s in 0.1 m/s steps): ``trim_sweep``
+   (warm-started), ``linearise`` and the eigenvalues at every speed.
+
+Each figure is given as wall-clock time and as the process's CPU time (the
+smaller of three repetitions for the sweep): on a busy machine the CPU time is
+the steadier of the two.
 """
 
 from __future__ import annotations
@@ -50,11 +56,39 @@ def cold_generation() -> tuple[float, float, float]:
     return tuple(float(v) for v in out)
 
 
+def per_speed(nm: object, speeds: np.ndarray) -> tuple[float, float]:
+    """Median wall-clock and CPU time (s) of trim + linearise + eigenvalues, cold trims."""
+    import mozzi
+
+    wall, cpu = [], []
+    for v in speeds:
+        t0, c0 = time.perf_counter(), time.process_time()
+        ss = mozzi.linearise(nm, mozzi.trim(nm, float(v)))
+        np.linalg.eigvals(ss.A)
+        wall.append(time.perf_counter() - t0)
+        cpu.append(time.process_time() - c0)
+    return float(np.median(wall)), float(np.median(cpu))
+
+
+def sweep(nm: object, speeds: np.ndarray, repeats: int = 3) -> tuple[float, float]:
+    """Wall-clock and CPU time (s) of the warm-started sweep, the best of ``repeats``."""
+    import mozzi
+    from mozzi.trim import trim_sweep
+
+    wall, cpu = [], []
+    for _ in range(repeats):
+        t0, c0 = time.perf_counter(), time.process_time()
+        for op in trim_sweep(nm, speeds):
+            np.linalg.eigvals(mozzi.linearise(nm, op).A)
+        wall.append(time.perf_counter() - t0)
+        cpu.append(time.process_time() - c0)
+    return min(wall), min(cpu)
+
+
 def main() -> None:
     """Print the benchmark figures."""
     import mozzi
     from mozzi.dynamics import build_model
-    from mozzi.trim import trim_sweep
 
     derive, codegen, compile_ = cold_generation()
     print(f"derivation (Kane, sympy)            {derive:6.2f} s")
@@ -66,19 +100,15 @@ def main() -> None:
     for name in ("paper250", "sel2004"):
         nm = build_model(mozzi.load_parameters(ROOT / "params" / f"{name}.yaml"))
         mozzi.linearise(nm, mozzi.trim(nm, 10.0))  # warm up the JIT
-        times = []
-        for v in speeds:
-            t0 = time.perf_counter()
-            ss = mozzi.linearise(nm, mozzi.trim(nm, float(v)))
-            np.linalg.eigvals(ss.A)
-            times.append(time.perf_counter() - t0)
-        t0 = time.perf_counter()
-        for op in trim_sweep(nm, speeds):
-            np.linalg.eigvals(mozzi.linearise(nm, op).A)
-        sweep = time.perf_counter() - t0
+        one_wall, one_cpu = per_speed(nm, speeds)
+        all_wall, all_cpu = sweep(nm, speeds)
         print(
-            f"{name:9s} trim+linearise+eig, one speed: median {np.median(times) * 1e3:5.2f} ms"
-            f" (target <= 2 ms); sweep of {len(speeds)} speeds {sweep:5.2f} s (target <= 3 s)"
+            f"{name:9s} trim+linearise+eig, one speed: median {one_wall * 1e3:5.2f} ms"
+            f" (CPU {one_cpu * 1e3:5.2f} ms; target <= 0.5 ms)"
+        )
+        print(
+            f"{name:9s} sweep of {len(speeds)} speeds: {all_wall:5.3f} s"
+            f" (CPU {all_cpu:5.3f} s; target <= 0.25 s)"
         )
 
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from mozzi import dynamics, tyre
+from mozzi import dynamics, small_linalg, tyre
 from mozzi.jit import dependency_digest, refresh_cache
 
 
@@ -46,4 +46,5 @@ def test_the_state_derivative_cache_carries_the_tyre_digest() -> None:
     if folder is None:  # numba absent: plain Python, nothing cached
         return
     stamp = Path(folder) / "derivative_batch.dependencies.sha256"
-    assert stamp.read_text().strip() == dependency_digest([tyre.__file__])
+    expected = dependency_digest([tyre.__file__, small_linalg.__file__])
+    assert stamp.read_text().strip() == expected

@@ -69,8 +69,9 @@ class Mutation:
 MUTATIONS = {
     "angular_velocity_x_sign": Mutation(
         "mozzi/dynamics.py",
-        "            extra[:, 2], extra[:, 3], extra[:, 4],\n",
-        "            -extra[:, 2], extra[:, 3], extra[:, 4],\n",
+        '    signs[OUTPUTS.index("front_suspension_travel")] = -1.0\n',
+        '    signs[OUTPUTS.index("front_suspension_travel")] = -1.0\n'
+        '    signs[OUTPUTS.index("angular_velocity_x")] = -1.0\n',
         # (d) with the outputs is consistent with the flipped output and passes;
         # its "angles" variant (omega = lambda x angles) fails
         frozenset({A_POINT, A_GENERAL, B_EULER, C_AXIS, D_CENTRE}),

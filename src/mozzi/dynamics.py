@@ -15,14 +15,16 @@ which is how the complex-step Jacobian (:mod:`mozzi.linearise`) stays fast.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
 from mozzi import model as eom
-from mozzi import tyre
+from mozzi import small_linalg, tyre
 from mozzi.derived import derived_quantities
 from mozzi.inertia import Inertia, RigidBody
 from mozzi.jit import njit, refresh_cache
+from mozzi.small_linalg import matvec, matvec_t, solve_symmetric
 from mozzi.tyre import TYRE_FIELDS, tyre_vector, wheel_load
 
 TYRE_INDEX = {name: i for i, name in enumerate(TYRE_FIELDS)}
@@ -99,7 +101,7 @@ class NumericModel:
     static_loads: tuple[float, float]
     reference_wheel_z: tuple[float, float]
 
-    @property
+    @cached_property
     def state_names(self) -> tuple[str, ...]:
         """Names of the states, in order."""
         q = [eom.COORDINATES[i] for i in self.free]
@@ -186,14 +188,24 @@ def _element_values(params: object) -> dict[str, float]:
 
 @njit(cache=True)
 def _attitude(yaw, roll, pitch):  # noqa: ANN001, ANN202
-    """Rotation matrix, columns = chassis axes in ground axes (yaw-roll-pitch)."""
+    """Rotation matrix, columns = chassis axes in ground axes (yaw-roll-pitch).
+
+    ``R_z(yaw) R_x(roll) R_y(pitch)``, multiplied out.
+    """
     cy, sy = np.cos(yaw), np.sin(yaw)
     cr, sr = np.cos(roll), np.sin(roll)
     cp, sp = np.cos(pitch), np.sin(pitch)
-    rz = np.array([[cy, -sy, 0.0 * cy], [sy, cy, 0.0 * cy], [0.0 * cy, 0.0 * cy, 1.0 + 0.0 * cy]])
-    rx = np.array([[1.0 + 0.0 * cr, 0.0 * cr, 0.0 * cr], [0.0 * cr, cr, -sr], [0.0 * cr, sr, cr]])
-    ry = np.array([[cp, 0.0 * cp, sp], [0.0 * cp, 1.0 + 0.0 * cp, 0.0 * cp], [-sp, 0.0 * cp, cp]])
-    return rz @ rx @ ry
+    R = np.empty((3, 3), dtype=np.complex128)
+    R[0, 0] = cy * cp - sy * sr * sp
+    R[0, 1] = -sy * cr
+    R[0, 2] = cy * sp + sy * sr * cp
+    R[1, 0] = sy * cp + cy * sr * sp
+    R[1, 1] = cy * cr
+    R[1, 2] = sy * sp - cy * sr * cp
+    R[2, 0] = -cr * sp
+    R[2, 1] = sr
+    R[2, 2] = cr * cp
+    return R
 
 
 @njit(cache=True)
@@ -236,7 +248,7 @@ def derivative_batch(Q, U, L, inputs, M, f, kin, rear_tyre, front_tyre, joints, 
         u = U[i]
         R = _attitude(q[3], q[4], q[5])
         # kinematic differential equations (closed-form inverse of the Euler rates)
-        v_ground = R @ u[0:3]
+        v_ground = matvec(R, u[0:3])
         Qd[i, 0:3] = v_ground
         wx, wy, wz = u[3], u[4], u[5]
         roll_rate = np.cos(q[5]) * wx + np.sin(q[5]) * wz
@@ -245,7 +257,7 @@ def derivative_batch(Q, U, L, inputs, M, f, kin, rear_tyre, front_tyre, joints, 
         Qd[i, 4] = roll_rate
         Qd[i, 5] = wy - yaw_rate * np.sin(q[4])
         Qd[i, 6:] = u[6:]
-        extra[i, 2:5] = R @ u[3:6]
+        extra[i, 2:5] = matvec(R, u[3:6])
 
         g = f[i].copy()
         position = q[0:3]
@@ -253,18 +265,17 @@ def derivative_batch(Q, U, L, inputs, M, f, kin, rear_tyre, front_tyre, joints, 
             k = kin[i, w]  # layout: mozzi.model.KIN_* (chassis axes)
             jv = np.ascontiguousarray(k[:, 2 : 2 + ndof])
             jw = np.ascontiguousarray(k[:, 2 + ndof : 2 + 2 * ndof])
-            centre = position + R @ np.ascontiguousarray(k[:, 0])
-            axis = R @ np.ascontiguousarray(k[:, 1])
-            v_c = R @ (jv @ u)
-            w_c = R @ (jw @ u)
+            centre = position + matvec(R, k[:, 0])
+            axis = matvec(R, k[:, 1])
+            v_c = matvec(R, matvec(jv, u))
+            w_c = matvec(R, matvec(jw, u))
             tp = rear_tyre if w == 0 else front_tyre
             force, moment, fz, alpha, kappa, speed = wheel_load(
                 centre, axis, v_c, w_c, L[i, w], L[i, 2 + w], tp
             )
-            Rt = np.ascontiguousarray(R.T)
-            force_c = Rt @ force
-            moment_c = Rt @ moment
-            g += np.ascontiguousarray(jv.T) @ force_c + np.ascontiguousarray(jw.T) @ moment_c
+            force_c = matvec_t(R, force)
+            moment_c = matvec_t(R, moment)
+            g += matvec_t(jv, force_c) + matvec_t(jw, moment_c)
             extra[i, w] = fz
             Ld[i, w] = speed / tp[5] * (alpha - L[i, w]) if tp[5] > 0.0 else 0.0
             Ld[i, 2 + w] = speed / tp[6] * (kappa - L[i, 2 + w]) if tp[6] > 0.0 else 0.0
@@ -283,7 +294,7 @@ def derivative_batch(Q, U, L, inputs, M, f, kin, rear_tyre, front_tyre, joints, 
             gf[a] = g[free[a]]
             for b in range(nf):
                 Mf[a, b] = M[i, free[a], free[b]]
-        udot = np.linalg.solve(Mf, gf)
+        udot = solve_symmetric(Mf, gf)
         for a in range(nf):
             Ud[i, free[a]] = udot[a]
         for j in range(4):
@@ -296,8 +307,9 @@ def derivative_batch(Q, U, L, inputs, M, f, kin, rear_tyre, front_tyre, joints, 
     return Qd, Ud, Ld, gen, extra
 
 
-# The derivative calls the compiled tyre model: its cache must follow tyre.py too.
-refresh_cache(derivative_batch, [tyre.__file__])
+# The derivative calls the compiled tyre model and the small-matrix products: its
+# cache must follow tyre.py and small_linalg.py too.
+refresh_cache(derivative_batch, [tyre.__file__, small_linalg.__file__])
 
 
 @dataclass(frozen=True)
@@ -309,17 +321,114 @@ class Evaluation:
     gen_force: np.ndarray
 
 
-def expand(nm: NumericModel, x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Coordinates and speeds of every DOF and the 4 lags from a batch of state vectors."""
-    x = np.atleast_2d(x).astype(np.complex128)
-    n, nf = x.shape[0], len(nm.free)
-    Q = np.zeros((n, eom.N_DOF), dtype=np.complex128)
-    U = np.zeros((n, eom.N_DOF), dtype=np.complex128)
-    L = np.zeros((n, 4), dtype=np.complex128)
-    Q[:, nm.free] = x[:, :nf]
-    U[:, nm.free] = x[:, nf : 2 * nf]
-    L[:, nm.lag] = x[:, 2 * nf :]
+@njit(cache=True)
+def expand_batch(x, free, lag, n_dof, n_lag):  # noqa: ANN001, ANN201
+    """Full coordinates, speeds and lags (zero where locked or inactive) of state rows ``x``."""
+    n, nf = x.shape[0], free.shape[0]
+    Q = np.zeros((n, n_dof), dtype=np.complex128)
+    U = np.zeros((n, n_dof), dtype=np.complex128)
+    L = np.zeros((n, n_lag), dtype=np.complex128)
+    for i in range(n):
+        for a in range(nf):
+            Q[i, free[a]] = x[i, a]
+            U[i, free[a]] = x[i, nf + a]
+        for a in range(lag.shape[0]):
+            L[i, lag[a]] = x[i, 2 * nf + a]
     return Q, U, L
+
+
+@njit(cache=True)
+def _state_rates(Qd, Ud, Ld, free, lag):  # noqa: ANN001, ANN202
+    """The derivative of the state vector: the rows of ``Qd, Ud, Ld`` at the free entries."""
+    n, nf, nl = Qd.shape[0], free.shape[0], lag.shape[0]
+    xdot = np.empty((n, 2 * nf + nl), dtype=np.complex128)
+    for i in range(n):
+        for a in range(nf):
+            xdot[i, a] = Qd[i, free[a]]
+            xdot[i, nf + a] = Ud[i, free[a]]
+        for a in range(nl):
+            xdot[i, 2 * nf + a] = Ld[i, lag[a]]
+    return xdot
+
+
+def _output_columns() -> tuple[np.ndarray, np.ndarray]:
+    """Column and sign of each output (:data:`OUTPUTS` order) in the row ``[q, dq/dt, extra]``.
+
+    ``extra`` holds the rear and front normal loads, the chassis angular
+    velocity in ground axes (:func:`derivative_batch`) and the rear suspension
+    travel; the front travel is the fork compression, ``-fork``.
+    """
+    q = eom.DOF
+    rate = {name: len(eom.COORDINATES) + i for name, i in q.items()}
+    extra = 2 * len(eom.COORDINATES)
+    columns = [
+        q["x"], q["y"], q["z"], rate["x"], rate["y"], rate["z"],
+        q["roll"], q["pitch"], q["yaw"], rate["roll"], rate["pitch"], rate["yaw"],
+        extra + 2, extra + 3, extra + 4,
+        q["steer"], rate["steer"], q["twist"], rate["twist"],
+        extra + 5, q["fork"], extra, extra + 1,
+    ]  # fmt: skip
+    signs = np.ones(len(columns))
+    signs[OUTPUTS.index("front_suspension_travel")] = -1.0
+    return np.array(columns, dtype=np.int64), signs
+
+
+OUTPUT_COLUMNS, OUTPUT_SIGNS = _output_columns()
+
+
+@njit(cache=True)
+def _outputs(Q, Qd, extra, rear_travel, columns, signs):  # noqa: ANN001, ANN202
+    """The outputs of each row, picked from ``[q, dq/dt, extra, rear travel]``."""
+    n, n_dof, n_extra = Q.shape[0], Q.shape[1], extra.shape[1]
+    y = np.empty((n, columns.shape[0]), dtype=np.complex128)
+    row = np.empty(2 * n_dof + n_extra + 1, dtype=np.complex128)
+    for i in range(n):
+        row[:n_dof] = Q[i]
+        row[n_dof : 2 * n_dof] = Qd[i]
+        row[2 * n_dof : 2 * n_dof + n_extra] = extra[i]
+        row[-1] = rear_travel[i]
+        for k in range(columns.shape[0]):
+            y[i, k] = signs[k] * row[columns[k]]
+    return y
+
+
+def expand(nm: NumericModel, x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Full coordinates, speeds and lags (:data:`LAG_STATES`) from a batch of state vectors."""
+    x = np.ascontiguousarray(np.atleast_2d(x), dtype=np.complex128)
+    return expand_batch(x, nm.free, nm.lag, len(eom.COORDINATES), len(LAG_STATES))
+
+
+def _input_rows(inputs: np.ndarray, n: int) -> np.ndarray:
+    """Inputs as ``n`` complex rows (one row is repeated)."""
+    rows = np.empty((n, len(INPUTS)), dtype=np.complex128)
+    rows[:] = inputs
+    return rows
+
+
+def _derivative_parts(nm: NumericModel, x: np.ndarray, inputs: np.ndarray) -> tuple:
+    """``Q, Qd, xdot, gen_force, extra, kin`` of a batch of states (:func:`derivative_batch`)."""
+    Q, U, L = expand(nm, x)
+    inputs = _input_rows(inputs, Q.shape[0])
+    M, f, kin = eom.generated_module().eom_batch(Q, U, nm.p)
+    Qd, Ud, Ld, gen_force, extra = derivative_batch(
+        Q, U, L, inputs, M, f, kin, nm.rear_tyre, nm.front_tyre, nm.joints, nm.free, nm.lag
+    )
+    return Q, Qd, _state_rates(Qd, Ud, Ld, nm.free, nm.lag), gen_force, extra, kin
+
+
+def state_derivative(
+    nm: NumericModel, x: np.ndarray, inputs: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """State derivative and tyre normal loads of a batch of states (no outputs: the trim's).
+
+    Returns
+    -------
+    xdot : ndarray (n, n_states)
+    normal_loads : ndarray (n, 2)
+        Rear and front, N.
+    """
+    _, _, xdot, _, extra, _ = _derivative_parts(nm, x, inputs)
+    return xdot, extra[:, :2]
 
 
 def evaluate(nm: NumericModel, x: np.ndarray, inputs: np.ndarray) -> Evaluation:
@@ -333,29 +442,9 @@ def evaluate(nm: NumericModel, x: np.ndarray, inputs: np.ndarray) -> Evaluation:
     inputs : ndarray (n, 2) or (2,)
         Steering torque and drive torque.
     """
-    Q, U, L = expand(nm, x)
-    inputs = np.broadcast_to(np.asarray(inputs, dtype=np.complex128), (Q.shape[0], 2)).copy()
-    gen = eom.generated_module()
-    M, f, kin = gen.eom_batch(Q, U, nm.p)
-    Qd, Ud, Ld, gen_force, extra = derivative_batch(
-        Q, U, L, inputs, M, f, kin, nm.rear_tyre, nm.front_tyre, nm.joints, nm.free, nm.lag
-    )
-    nf = len(nm.free)
-    xdot = np.empty((Q.shape[0], nm.n_states), dtype=np.complex128)
-    xdot[:, :nf] = Qd[:, nm.free]
-    xdot[:, nf : 2 * nf] = Ud[:, nm.free]
-    xdot[:, 2 * nf :] = Ld[:, nm.lag]
+    Q, Qd, xdot, gen_force, extra, kin = _derivative_parts(nm, x, inputs)
     rear_travel = -(kin[:, 0, 2, 0] - nm.reference_wheel_z[0])
-    y = np.stack(
-        [
-            Q[:, 0], Q[:, 1], Q[:, 2], Qd[:, 0], Qd[:, 1], Qd[:, 2],
-            Q[:, 4], Q[:, 5], Q[:, 3], Qd[:, 4], Qd[:, 5], Qd[:, 3],
-            extra[:, 2], extra[:, 3], extra[:, 4],
-            Q[:, 6], Qd[:, 6], Q[:, 11], Qd[:, 11],
-            rear_travel, -Q[:, 8], extra[:, 0], extra[:, 1],
-        ],
-        axis=1,
-    )  # fmt: skip
+    y = _outputs(Q, Qd, extra, rear_travel, OUTPUT_COLUMNS, OUTPUT_SIGNS)
     return Evaluation(xdot=xdot, y=y, gen_force=gen_force)
 
 

@@ -10,8 +10,11 @@ aerodynamic drag and rolling resistance; the equations are the in-plane
 equations of motion (longitudinal, vertical, pitch, suspension, spins) and the
 longitudinal relaxation equations. The out-of-plane equations hold by symmetry.
 
-Newton's method with a complex-step Jacobian (one batched evaluation per
-iteration), warm-started across a speed sweep by :func:`trim_sweep`.
+Newton's method with a complex-step Jacobian (one batched evaluation), kept
+for the next iterations while each step shrinks at least tenfold (an
+iteration then costs one evaluation of the equations); warm-started across a
+speed sweep by :func:`trim_sweep` from an extrapolation of the previous trims
+and their Jacobian.
 """
 
 from __future__ import annotations
@@ -21,9 +24,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from mozzi.dynamics import INPUTS, NumericModel, build_model, evaluate, reference_state
+from mozzi.dynamics import INPUTS, NumericModel, build_model, reference_state, state_derivative
+from mozzi.jit import njit
 
 _STEP = 1e-30  # complex step
+#: A Jacobian is kept for the next iteration while the steps shrink at least this much.
+_CONTRACTION = 0.1
+#: Defaults of :func:`trim`: largest residual, step tolerance, iterations.
+_TOL, _STEP_TOL, _MAX_ITER = 1e-4, 1e-11, 30
 
 
 class TrimError(RuntimeError):
@@ -48,7 +56,10 @@ class OperatingPoint:
     residual : float
         Largest equation residual at the solution.
     iterations : int
-        Newton iterations taken.
+        Newton iterations taken (those that reused an earlier Jacobian included).
+    jacobian : ndarray or None
+        Jacobian of the trim equations with respect to the unknowns, from the
+        last iteration that evaluated it (a warm start at a nearby speed reuses it).
     """
 
     speed: float
@@ -59,6 +70,7 @@ class OperatingPoint:
     residual: float
     iterations: int
     model: NumericModel | None = field(default=None, repr=False, compare=False)
+    jacobian: np.ndarray | None = field(default=None, repr=False, compare=False)
 
     def value(self, name: str) -> float:
         """State value by name."""
@@ -99,25 +111,165 @@ def _layout(nm: NumericModel) -> tuple[list[int], list[int]]:
     )
 
 
-def _states(nm: NumericModel, speed: float, y: np.ndarray, idx: list[int]) -> np.ndarray:
-    """State vectors for a batch of unknown vectors ``y`` (rows; last column torque)."""
-    names = nm.state_names
-    base = reference_state(nm, speed).astype(np.complex128)
-    x = np.repeat(base[None, :], y.shape[0], axis=0)
-    x[:, idx] = y[:, :-1]
-    pitch = x[:, names.index("pitch")]
-    x[:, names.index("u_x")] = speed * np.cos(pitch)
-    x[:, names.index("u_z")] = speed * np.sin(pitch)
-    return x
+@njit(cache=True)
+def _trial_states(base, y, perturbed, unknown, velocity, speed, n_inputs, torque):  # noqa: ANN001, ANN202
+    """States and inputs of the unknowns ``y``: one row, or one complex step per unknown.
+
+    Row ``a`` of the perturbed batch adds ``i h`` to unknown ``a``; the
+    saddle-point velocity is ``speed`` along the (pitched) chassis x axis.
+    """
+    n = y.shape[0] if perturbed else 1
+    pitch, u_x, u_z = velocity
+    x = np.empty((n, base.shape[0]), dtype=np.complex128)
+    inputs = np.zeros((n, n_inputs), dtype=np.complex128)
+    for i in range(n):
+        x[i] = base
+        for a in range(unknown.shape[0]):
+            x[i, unknown[a]] = y[a]
+        inputs[i, torque] = y[-1]
+        if perturbed and i < unknown.shape[0]:
+            x[i, unknown[i]] += 1j * _STEP
+        elif perturbed:
+            inputs[i, torque] += 1j * _STEP
+        x[i, u_x] = speed * np.cos(x[i, pitch])
+        x[i, u_z] = speed * np.sin(x[i, pitch])
+    return x, inputs
+
+
+@njit(cache=True)
+def _newton_step(inverse, r, y):  # noqa: ANN001, ANN202
+    """The step ``-J^-1 r``, its size relative to ``1 + |y + step|`` and ``max |r|``."""
+    n = r.shape[0]
+    step = np.zeros(n)
+    size = 0.0
+    for a in range(n):
+        for b in range(n):
+            step[a] -= inverse[a, b] * r[b]
+        size = max(size, abs(step[a]) / (1.0 + abs(y[a] + step[a])))
+    return step, size, np.max(np.abs(r))
+
+
+@dataclass(frozen=True)
+class _Equations:
+    """The trim equations of a model at one speed, as a function of the unknowns.
+
+    The unknowns ``y`` are the states :func:`_layout` names and, last, the drive
+    torque; the saddle-point velocity is ``speed`` along the pitched chassis.
+    """
+
+    nm: NumericModel
+    speed: float
+    unknown: np.ndarray
+    equations: np.ndarray
+    base: np.ndarray
+    velocity: tuple[int, int, int]  # indices of pitch, u_x, u_z
+
+    @classmethod
+    def at(cls, nm: NumericModel, speed: float) -> _Equations:
+        idx, eq = _layout(nm)
+        base = reference_state(nm, speed).astype(np.complex128)
+        velocity = tuple(nm.state_names.index(n) for n in ("pitch", "u_x", "u_z"))
+        return cls(nm, speed, np.array(idx), np.array(eq), base, velocity)
+
+    def states(self, y: np.ndarray, perturbed: bool = False) -> tuple[np.ndarray, np.ndarray]:
+        """States and inputs at the unknowns ``y`` (one row; a complex step per unknown)."""
+        return _trial_states(
+            self.base, np.asarray(y, dtype=np.complex128), perturbed, self.unknown,
+            self.velocity, self.speed, len(INPUTS), INPUTS.index("drive_torque"),
+        )  # fmt: skip
+
+    def residual(self, y: np.ndarray) -> np.ndarray:
+        """The equations' residuals at ``y`` (one evaluation)."""
+        xdot, _ = state_derivative(self.nm, *self.states(y))
+        return xdot[0, self.equations].real
+
+    def residual_and_jacobian(self, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Residuals and their Jacobian by the complex step (one batched evaluation)."""
+        xdot, _ = state_derivative(self.nm, *self.states(y, perturbed=True))
+        rates = xdot[:, self.equations]
+        return rates[0].real, rates.imag.T / _STEP
+
+
+def _inverse(jacobian: np.ndarray) -> np.ndarray | None:
+    """Inverse of a Jacobian; None if it is not finite or singular."""
+    if not np.all(np.isfinite(jacobian)):
+        return None
+    try:
+        return np.linalg.inv(jacobian)
+    except np.linalg.LinAlgError:
+        return None
+
+
+@dataclass(frozen=True)
+class _Solution:
+    """Where Newton's method stopped."""
+
+    y: np.ndarray
+    residual: float
+    iterations: int
+    jacobian: np.ndarray | None
+    converged: bool
+
+
+def _newton(
+    eqs: _Equations,
+    y: np.ndarray,
+    jacobian: np.ndarray | None,
+    tol: float,
+    step_tol: float,
+    max_iter: int,
+) -> _Solution:
+    """Newton's method from ``y``, reusing a Jacobian while it contracts the steps.
+
+    ``jacobian`` (from a nearby solution, or None) serves the first iteration.
+    A step from a reused Jacobian is taken when it is smaller than the previous
+    step; the Jacobian is evaluated afresh (at the same unknowns) when the step
+    is not smaller, and for the next iteration when it shrank less than
+    :data:`_CONTRACTION`. A step of a reused Jacobian after which the largest
+    residual grew (or is not finite) is taken back.
+    """
+    inverse = None if jacobian is None else _inverse(jacobian)
+    residual, last = np.inf, np.inf
+    undo = None  # the unknowns before a step taken with a reused Jacobian
+    for iteration in range(1, max_iter + 1):  # noqa: B007 (reported after the loop)
+        fresh = inverse is None
+        if fresh:
+            r, jacobian = eqs.residual_and_jacobian(y)
+            inverse = _inverse(jacobian)
+            if inverse is None:
+                break
+        else:
+            r = eqs.residual(y)
+        previous, (step, size, residual) = residual, _newton_step(inverse, r, y)
+        if undo is not None and not residual <= previous:
+            y, undo, inverse = undo, None, None  # back, and a fresh Jacobian there
+            continue
+        if not np.isfinite(residual):
+            break
+        if not fresh and not size < last:
+            inverse = None  # not contracting: a fresh Jacobian at the same point
+            continue
+        trusted = fresh or size < _CONTRACTION * last
+        undo = None if fresh else y
+        y = y + step
+        # Converged when the step is at rounding level (the residual then sits
+        # at the noise floor of the stiffest force element) and small, with a
+        # Jacobian that is fresh or has just shrunk the step tenfold.
+        if trusted and size < step_tol and residual < tol:
+            return _Solution(y, residual, iteration, jacobian, True)
+        if not trusted:
+            inverse = None
+        last = size
+    return _Solution(y, residual, iteration, jacobian, False)
 
 
 def trim(
     params: object,
     speed: float,
     guess: OperatingPoint | None = None,
-    tol: float = 1e-4,
-    step_tol: float = 1e-11,
-    max_iter: int = 30,
+    tol: float = _TOL,
+    step_tol: float = _STEP_TOL,
+    max_iter: int = _MAX_ITER,
 ) -> OperatingPoint:
     """Steady straight-running state at ``speed``.
 
@@ -128,7 +280,8 @@ def trim(
     speed : float
         Forward speed (m/s), > 0.
     guess : OperatingPoint, optional
-        Warm start (e.g. the trim at a neighbouring speed).
+        Warm start (e.g. the trim at a neighbouring speed): its unknowns, the
+        spin rates scaled to ``speed``, and its Jacobian.
     tol : float
         Largest residual accepted (m/s^2, rad/s^2, 1/s): a sanity bound; with very
         stiff tyres the residual's rounding floor grows with the stiffness.
@@ -148,75 +301,106 @@ def trim(
     TrimError
         If no steady state is found (the message says how far it got).
     """
+    speed = _checked(speed)
+    nm = _numeric(params)
+    return _trim_from(nm, speed, _start(nm, speed, guess), tol, step_tol, max_iter)
+
+
+def _checked(speed: float) -> float:
+    """The speed as a float (ValueError unless it is a positive finite number)."""
     if not np.isfinite(speed) or speed <= 0.0:
         raise ValueError(f"trim: speed must be > 0 m/s (got {speed})")
-    nm = _numeric(params)
-    idx, eq = _layout(nm)
-    n = len(idx) + 1
-    if guess is not None and guess.state_names == nm.state_names:
-        y = np.append(guess.state[idx], guess.inputs[1])
-        if "rear_spin_rate" in nm.state_names:  # scale spin rates to the new speed
-            for name in ("rear_spin_rate", "front_spin_rate"):
-                k = idx.index(nm.state_names.index(name))
-                y[k] *= speed / guess.speed
-    else:
-        y = np.append(reference_state(nm, speed)[idx], 0.0)
-    zero_inputs = np.zeros(2)
-    residual = np.inf
-    converged = False
-    for iteration in range(1, max_iter + 1):  # noqa: B007 (reported after the loop)
-        Y = y[None, :] + 1j * _STEP * np.eye(n)
-        x = _states(nm, speed, Y, idx)
-        inputs = np.repeat(zero_inputs[None, :], n, axis=0).astype(np.complex128)
-        inputs[:, 1] = Y[:, -1]
-        xdot = evaluate(nm, x, inputs).xdot
-        r = xdot[0, eq].real
-        J = xdot[:, eq].imag.T / _STEP
-        residual = float(np.max(np.abs(r)))
-        if not (np.all(np.isfinite(J)) and np.isfinite(residual)):
-            break
-        try:
-            step = np.linalg.solve(J, -r)
-        except np.linalg.LinAlgError:
-            break
-        y = y + step
-        # Converged when the Newton step is at rounding level (the residual then
-        # sits at the noise floor of the stiffest force element) and small.
-        if np.max(np.abs(step) / (1.0 + np.abs(y))) < step_tol and residual < tol:
-            converged = True
-            break
-    if not converged:
+    return float(speed)
+
+
+def _start(
+    nm: NumericModel, speed: float, guess: OperatingPoint | None
+) -> tuple[np.ndarray, np.ndarray | None]:
+    """Unknowns and Jacobian to start from: the guess's (spin rates scaled), or the reference."""
+    idx, _ = _layout(nm)
+    if guess is None or guess.state_names != nm.state_names:
+        return np.append(reference_state(nm, speed)[idx], 0.0), None
+    y = np.append(guess.state[idx], guess.inputs[1])
+    for name in ("rear_spin_rate", "front_spin_rate"):  # the wheels roll at the new speed
+        if name in nm.state_names:
+            y[idx.index(nm.state_names.index(name))] *= speed / guess.speed
+    return y, guess.jacobian
+
+
+def _trim_from(
+    nm: NumericModel,
+    speed: float,
+    start: tuple[np.ndarray, np.ndarray | None],
+    tol: float,
+    step_tol: float,
+    max_iter: int,
+) -> OperatingPoint:
+    """Solve the trim equations from ``start`` (unknowns, Jacobian or None)."""
+    eqs = _Equations.at(nm, speed)
+    sol = _newton(eqs, *start, tol, step_tol, max_iter)
+    name = getattr(nm.params, "name", "?")
+    if not sol.converged:
         raise TrimError(
-            f"trim: no steady straight-running state at {speed} m/s for "
-            f"'{getattr(nm.params, 'name', '?')}' (largest residual {residual:.3g} after "
-            f"{iteration} Newton iterations)"
+            f"trim: no steady straight-running state at {speed} m/s for '{name}' (largest "
+            f"residual {sol.residual:.3g} after {sol.iterations} Newton iterations)"
         )
-    x = _states(nm, speed, y[None, :].astype(np.complex128), idx)[0].real
-    inputs = np.array([0.0, y[-1].real])
-    ev = evaluate(nm, x, inputs)
-    loads = (float(ev.y[0, -2].real), float(ev.y[0, -1].real))
+    x, inputs = eqs.states(sol.y)
+    x, inputs = x[0].real, inputs[0].real
+    _, loads = state_derivative(nm, x, inputs)
+    loads = (float(loads[0, 0].real), float(loads[0, 1].real))
     if min(loads) <= 0.0:
         raise TrimError(
-            f"trim: no steady straight-running state at {speed} m/s for "
-            f"'{getattr(nm.params, 'name', '?')}': the equations balance only with a wheel "
-            f"off the road (tyre loads {loads[0]:.4g} N rear, {loads[1]:.4g} N front)"
+            f"trim: no steady straight-running state at {speed} m/s for '{name}': the "
+            f"equations balance only with a wheel off the road (tyre loads {loads[0]:.4g} N "
+            f"rear, {loads[1]:.4g} N front)"
         )
     return OperatingPoint(
-        speed=float(speed),
+        speed=speed,
         state=x,
         inputs=inputs,
         state_names=nm.state_names,
         normal_loads=loads,
-        residual=residual,
-        iterations=iteration,
+        residual=sol.residual,
+        iterations=sol.iterations,
         model=nm,
+        jacobian=sol.jacobian,
     )
 
 
+def _predicted(nm: NumericModel, points: Sequence[OperatingPoint], speed: float) -> np.ndarray:
+    """The unknowns at ``speed`` extrapolated from the last (up to three) trims of a sweep.
+
+    A polynomial in speed through the points (Lagrange form): quadratic from
+    three, linear from two.
+    """
+    idx, _ = _layout(nm)
+    known = points[-3:]
+    if len({speed, *(p.speed for p in known)}) <= len(known):  # a speed repeated
+        return _start(nm, speed, points[-1])[0]
+    y = np.zeros(len(idx) + 1)
+    for i, a in enumerate(known):
+        weight = 1.0
+        for j, b in enumerate(known):
+            if j != i:
+                weight *= (speed - b.speed) / (a.speed - b.speed)
+        y += weight * np.append(a.state[idx], a.inputs[1])
+    return y
+
+
 def trim_sweep(params: object, speeds: Sequence[float]) -> list[OperatingPoint]:
-    """Trim at each speed, each warm-started from the previous one."""
+    """Trim at each speed, each warm-started from the previous ones.
+
+    The first speed starts from the reference state, the second from the first
+    trim (:func:`trim` with ``guess``), the others from an extrapolation of the
+    previous trims; each reuses the Jacobian of the previous trim.
+    """
     nm = _numeric(params)
     points: list[OperatingPoint] = []
-    for speed in speeds:
-        points.append(trim(nm, float(speed), guess=points[-1] if points else None))
+    for speed in map(float, speeds):
+        if len(points) < 2:
+            points.append(trim(nm, speed, guess=points[-1] if points else None))
+            continue
+        speed = _checked(speed)
+        start = (_predicted(nm, points, speed), points[-1].jacobian)
+        points.append(_trim_from(nm, speed, start, _TOL, _STEP_TOL, _MAX_ITER))
     return points

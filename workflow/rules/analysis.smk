@@ -67,6 +67,7 @@ rule screw:
 
 rule benchmark:
     input:
+        compiled=COMPILED_MODEL,
         params=set_inputs,
         published=PUBLISHED["benchmark"],
         src=stage_sources("benchmark"),

@@ -48,6 +48,7 @@ if CALIBRATION_ON:
     rule calibrate:
         input:
             base=str(FILES[CALIBRATED].base),
+            compiled=COMPILED_MODEL,
             settings=CALIBRATION["settings"],
             # target tables and the comparison sets of the held-out cross points
             data=_calibration_data_files(CALIBRATION["settings"]),

@@ -65,6 +65,7 @@ def _identify_args():
 
 rule synthetic_logs:
     input:
+        compiled=COMPILED_MODEL,
         params=set_inputs,
         src=stage_sources("synthetic_logs"),
     output:

@@ -1,4 +1,28 @@
 # Parameter set -> derived quantities and side view; trim and linearise.
+# The numeric model is derived and compiled once (compile_model) before the jobs
+# that trim, linearise or simulate: each of them takes COMPILED_MODEL as an input.
+
+COMPILED_MODEL = "results/model/compiled.json"
+
+
+rule compile_model:
+    input:
+        src=stage_sources("compile"),
+    output:
+        stamp=COMPILED_MODEL,
+    params:
+        # any valid set exercises the compiled code; it is not an input, so that
+        # editing a parameter file does not rerun the compilation
+        args=shlex.join(["--params", str(FILES[PAPER_SET].base), "--name", PAPER_SET]),
+    log:
+        "logs/model/compile_model.log",
+    priority: 200
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=10,
+    shell:
+        STAGE + " compile {params.args} --out {output.stamp} > {log} 2>&1"
 
 
 rule parameterise:
@@ -25,6 +49,7 @@ rule parameterise:
 
 rule linearise:
     input:
+        compiled=COMPILED_MODEL,
         params=set_inputs,
         src=stage_sources("linearise"),
     output:

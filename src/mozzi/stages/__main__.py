@@ -14,6 +14,7 @@ from mozzi.parameters import ParameterError
 
 #: Stage name on the command line -> module of :mod:`mozzi.stages`.
 STAGES: dict[str, str] = {
+    "compile": "compile",
     "parameterise": "parameterise",
     "linearise": "linearise",
     "modes": "modes",
