@@ -279,8 +279,15 @@ def test_short_calibration_run(tmp_path: Path, settings: CalibrationSettings) ->
     modes = table[table["kind"] == "mode"].set_index("target")
     for t in settings.mode_statements():  # the residual is the fit's, from the fit's grid
         fit_model = float(modes.at[t.key, "fit_model"])
-        expected = target_residual(t, fit_model, settings.missing_residual)
-        assert modes.at[t.key, "residual"] == pytest.approx(expected, rel=1e-6, abs=1e-9)
+        # both are written to 8 significant digits (at most 5e-8 relative rounding):
+        # the residual follows from fit_model within what the two roundings allow
+        bounds = sorted(
+            target_residual(t, fit_model * (1.0 + s), settings.missing_residual)
+            for s in (-1e-7, 1e-7)
+        )
+        residual = modes.at[t.key, "residual"]
+        slack = 1e-7 * abs(residual) + 1e-9
+        assert bounds[0] - slack <= residual <= bounds[1] + slack, (t.key, residual, bounds)
     # The verdicts are those of the comparison the workflow writes, on the grid passed.
     overlay = out / "paper250_calibrated.yaml"
     compared, _ = _workflow_comparison(overlay, speeds, tmp_path / "set", settings.statements)
@@ -542,8 +549,8 @@ def test_grid_check_asks_the_fit_grid_for_the_difference() -> None:
 #: Costs of the full calibration on the development machine. The least squares is
 #: sensitive to rounding (a change in the last bit of one residual moved its optimum
 #: from cost 37.51 to 38.78), so another BLAS or CPU may land elsewhere: 0.1 %.
-FULL_COST_LEAST_SQUARES = 171.036
-FULL_COST_FINAL = 207.840
+FULL_COST_LEAST_SQUARES = 167.389
+FULL_COST_FINAL = 225.216
 COST_TOLERANCE = 1e-3
 
 

@@ -435,10 +435,11 @@ def test_installed_package_interrupted_and_resumed_outside_the_checkout_rebuilds
     )
 
     # Rule inputs are the files each stage imports: restyling the centrode figures
-    # reruns the screw jobs and what reads their cross points (comparison, report);
-    # no trim, no modal analysis, no fit.
+    # reruns the screw jobs, the identification (which draws its centrodes with them)
+    # and what reads their cross points (comparison, report); no trim, no modal
+    # analysis, no fit.
     assert "Nothing to be done" in run_snakemake(workdir, "-n", env=env).stdout
     figure_module = tmp_path / "site" / "mozzi" / "figures" / "centrodes.py"
     figure_module.write_text(figure_module.read_text() + "\n# restyled\n")
     counts = job_counts(run_snakemake(workdir, "-n", env=env).stdout)
-    assert counts == {"screw": 4, "compare": 1, "report": 1, "all": 1}
+    assert counts == {"screw": 4, "identify": 1, "compare": 1, "report": 1, "all": 1}
