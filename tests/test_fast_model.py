@@ -1,7 +1,7 @@
 """The compiled evaluation, the trim with reused Jacobians and the extrapolated sweep
 give the numbers of the model before them (``tests/data/model_reference.npz``).
 
-The reference was written by ``tests/data/make_model_reference.py`` with the
+The reference was written by ``tests/model_reference.py`` with the
 evaluation, trim and linearisation that preceded the compiled batch loops
 (LAPACK solve, BLAS products, Newton with a fresh Jacobian every iteration, the
 sweep warm-started from the previous trim only). Every function on the path is
@@ -19,20 +19,19 @@ from __future__ import annotations
 
 import importlib
 import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
+from model_reference import REFERENCE
+from model_reference import models as reference_models
 from scipy.optimize import linear_sum_assignment
 
 import mozzi
-from mozzi.dynamics import _attitude, build_model, evaluate, state_derivative
+from mozzi.dynamics import _attitude, evaluate, state_derivative
 from mozzi.linearise import jacobians_complex_step
 from mozzi.small_linalg import solve_symmetric
 from mozzi.trim import trim, trim_sweep
 
-ROOT = Path(__file__).resolve().parents[1]
-REFERENCE = ROOT / "tests" / "data" / "model_reference.npz"
 SETS = ("paper250", "sel2004", "benchmark_limit", "rigid_frame")
 
 
@@ -44,18 +43,7 @@ def reference() -> dict[str, np.ndarray]:
 
 @pytest.fixture(scope="module")
 def models() -> dict[str, object]:
-    load = mozzi.load_parameters
-    return {
-        "paper250": build_model(load(ROOT / "params/paper250.yaml")),
-        # the reference predates the rider-lean joint: SEL2004 with its rider locked
-        "sel2004": build_model(
-            load(ROOT / "params/sel2004.yaml", ROOT / "params/variants/sel2004_locked_rider.yaml")
-        ),
-        "benchmark_limit": build_model(load(ROOT / "params/benchmark_limit.yaml")),
-        "rigid_frame": build_model(
-            load(ROOT / "params/paper250.yaml", ROOT / "params/variants/paper250_rigid_frame.yaml")
-        ),
-    }
+    return reference_models()
 
 
 def assert_close_to_scale(new: np.ndarray, ref: np.ndarray, rel: float = 1e-12) -> None:

@@ -52,9 +52,6 @@ __all__ = [
 ]
 
 
-
-
-
 class ParameterError(ValueError):
     """A parameter file is malformed or describes no physical machine.
 
@@ -307,6 +304,19 @@ def deep_merge(base: Any, overlay: Any, label: str = "overlay") -> Any:
             merged["source"] = f"variant {label} (replaces: {merged['source']})"
         return merged
     return copy.deepcopy(overlay)
+
+
+def set_leaf(tree: dict[str, Any], dotted: str, leaf: dict[str, Any]) -> None:
+    """Put ``leaf`` (``{"value": ..., "source": ...}``) at the dotted path of an overlay tree.
+
+    The mappings on the way are created as needed, so an overlay names only the
+    leaves it changes (see :func:`deep_merge`).
+    """
+    parts = dotted.split(".")
+    node = tree
+    for part in parts[:-1]:
+        node = node.setdefault(part, {})
+    node[parts[-1]] = leaf
 
 
 # --------------------------------------------------------------------------- build stage

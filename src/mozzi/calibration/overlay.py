@@ -35,7 +35,13 @@ from mozzi.calibration.settings import ParameterSpec
 from mozzi.derived import radii_of_gyration, vehicle_bodies
 from mozzi.inertia import Inertia, RigidBody, combine_bodies, inertia_problems
 from mozzi.outputs import write_text
-from mozzi.parameters import ParameterError, Parameters, deep_merge, load_parameters
+from mozzi.parameters import (
+    ParameterError,
+    Parameters,
+    deep_merge,
+    load_parameters,
+    set_leaf,
+)
 
 #: Special parameter: twist joint moved along the steering axis (distance, m).
 TWIST_AXIS_POINT = "front_frame.twist_axis_point"
@@ -78,14 +84,6 @@ def _get(content: Mapping[str, Any], dotted: str) -> Any:
     for part in dotted.split("."):
         node = node[part]
     return node["value"]
-
-
-def _set(tree: dict[str, Any], dotted: str, leaf: dict[str, Any]) -> None:
-    parts = dotted.split(".")
-    node = tree
-    for part in parts[:-1]:
-        node = node.setdefault(part, {})
-    node[parts[-1]] = leaf
 
 
 def steering_axis_down(params: Parameters) -> tuple[float, float]:
@@ -204,11 +202,11 @@ def mass_overlay(base: Parameters, values: Mapping[str, float], text: str) -> di
         for key, value in leaves.items():
             if key == "inertia":
                 for k, v in value.items():
-                    _set(tree, f"chassis.parts.{name}.inertia.{k}",
+                    set_leaf(tree, f"chassis.parts.{name}.inertia.{k}",
                          {"value": float(v), "source": text})  # fmt: skip
             else:
                 v = float(value) if key == "mass" else [float(c) for c in value]
-                _set(tree, f"chassis.parts.{name}.{key}", {"value": v, "source": text})
+                set_leaf(tree, f"chassis.parts.{name}.{key}", {"value": v, "source": text})
     return tree
 
 
@@ -250,7 +248,7 @@ def overlay_for(
             wheel = getattr(base, SPIN_INERTIAS[s.name])
             diametral = wheel.diametral_inertia * float(v) / wheel.spin_inertia
             note = f"{text} (diametral inertia in proportion)"
-            _set(tree, f"{SPIN_INERTIAS[s.name]}.diametral_inertia",
+            set_leaf(tree, f"{SPIN_INERTIAS[s.name]}.diametral_inertia",
                  {"value": diametral, "source": note})  # fmt: skip
             leaf = {"value": float(v), "source": text}
         elif s.name in SPIN_RATIOS:
@@ -259,7 +257,7 @@ def overlay_for(
             continue
         else:
             leaf = {"value": float(v), "source": text}
-        _set(tree, s.name, leaf)
+        set_leaf(tree, s.name, leaf)
     if radii:
         text = source or f"calibrated: trial values of {sorted(radii)}"
         tree = deep_merge(tree, radii_overlay(base, tree, radii, text))
@@ -271,8 +269,8 @@ def _spin_leaves(tree: dict[str, Any], name: str, wheel: Any, ratio: float, text
     spin = ratio * wheel.mass * wheel.centre[1] ** 2
     diametral = wheel.diametral_inertia * spin / wheel.spin_inertia
     note = f"{text} (I / (m r^2) = {ratio:.6g}; diametral inertia in proportion)"
-    _set(tree, f"{name}.spin_inertia", {"value": float(spin), "source": note})
-    _set(tree, f"{name}.diametral_inertia", {"value": float(diametral), "source": note})
+    set_leaf(tree, f"{name}.spin_inertia", {"value": float(spin), "source": note})
+    set_leaf(tree, f"{name}.diametral_inertia", {"value": float(diametral), "source": note})
 
 
 def main_frame_inertia_for_radii(params: Parameters, radii: Mapping[str, float]) -> Inertia:
@@ -338,7 +336,7 @@ def radii_overlay(
     inertia = main_frame_inertia_for_radii(trial, radii)
     out: dict[str, Any] = {}
     for comp in ("xx", "yy", "zz"):
-        _set(out, f"chassis.parts.{INERTIA_BODY}.inertia.{comp}",
+        set_leaf(out, f"chassis.parts.{INERTIA_BODY}.inertia.{comp}",
              {"value": float(getattr(inertia, comp)), "source": text})  # fmt: skip
     return out
 

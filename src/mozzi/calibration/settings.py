@@ -310,6 +310,15 @@ def crosspoint_targets(table: pd.DataFrame, cfg: Mapping[str, Any]) -> list[Targ
     return out
 
 
+def _top_view_values(table: pd.DataFrame) -> dict[str, float]:
+    """The top-view (training) cross points of a published table by their target key."""
+    return {
+        crosspoint_key(r.mode, r.view, r.plane, float(r.speed_mps)): float(r.value_m)
+        for r in table.itertuples(index=False)
+        if r.view == "top"
+    }
+
+
 def slope_targets(table: pd.DataFrame, cfg: Mapping[str, Any]) -> list[Target]:
     """Training targets on the top-view slope (``cfg['slope']``: modes, scale, weight).
 
@@ -318,11 +327,7 @@ def slope_targets(table: pd.DataFrame, cfg: Mapping[str, Any]) -> list[Target]:
     scfg = cfg.get("slope") or {}
     if not scfg or "top" not in set(cfg.get("train_views", ["top"])):
         return []
-    top = {
-        crosspoint_key(r.mode, r.view, r.plane, float(r.speed_mps)): float(r.value_m)
-        for r in table.itertuples(index=False)
-        if r.view == "top"
-    }
+    top = _top_view_values(table)
     out = []
     for mode in scfg.get("modes", ["weave"]):
         for speed in sorted({float(s) for s in table["speed_mps"]}):
@@ -357,11 +362,7 @@ def axis_targets(table: pd.DataFrame, cfg: Mapping[str, Any]) -> list[Target]:
     acfg = cfg.get("axis") or {}
     if not acfg or "top" not in set(cfg.get("train_views", ["top"])):
         return []
-    top = {
-        crosspoint_key(r.mode, r.view, r.plane, float(r.speed_mps)): float(r.value_m)
-        for r in table.itertuples(index=False)
-        if r.view == "top"
-    }
+    top = _top_view_values(table)
     scales = {"tilt": float(acfg.get("tilt_scale_deg", 1.0)),
               "road_x": float(acfg.get("road_scale_m", 0.01))}  # fmt: skip
     lengths = {"tilt": float(acfg.get("tilt_saturation_deg", 20.0)),

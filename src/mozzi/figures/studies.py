@@ -18,14 +18,10 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from mozzi.centrodes import VIEW_PLANES
 from mozzi.figures.style import new_figure, save_figure
 from mozzi.outputs import write_table
 
-#: Planes of each view, in the paper's figure order (figures 3-14).
-VIEW_PLANES: dict[str, tuple[str, ...]] = {
-    "top": ("saddle", "com", "road"),
-    "front": ("saddle", "com", "rear_contact"),
-}
 #: Axis labels of the cross point of each view.
 VALUE_LABELS: dict[str, str] = {
     "top": "x ahead of the rear contact (m)",

@@ -21,7 +21,7 @@ import numpy as np
 import pandas as pd
 from scipy.stats import norm, qmc
 
-from mozzi.parameters import deep_merge
+from mozzi.parameters import deep_merge, set_leaf
 from mozzi.studies.spec import Spread, StudySpec, Target
 
 #: Unit samples are kept this far inside (0, 1) (a normal's inverse is infinite at 0 and 1).
@@ -90,14 +90,6 @@ def parameter_table(spec: StudySpec, targets: Sequence[Target]) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def _put(tree: dict[str, Any], dotted: str, leaf: dict[str, Any]) -> None:
-    parts = dotted.split(".")
-    node = tree
-    for part in parts[:-1]:
-        node = node.setdefault(part, {})
-    node[parts[-1]] = leaf
-
-
 def _get(tree: Mapping[str, Any], dotted: str) -> Any:
     node: Any = tree
     for part in dotted.split("."):
@@ -118,15 +110,15 @@ def sample_overlay(
     for spread, target, value in zip(spreads, targets, values, strict=True):
         source = f"{label}: {spread.source}"
         if target.kind == "leaf":
-            _put(tree, target.leaves[0], {"value": float(value), "source": source})
+            set_leaf(tree, target.leaves[0], {"value": float(value), "source": source})
         elif target.kind == "component":
             done = _get(tree, target.leaves[0])  # the other component may be spread too
             point = list(done["value"] if done else target.base[0])
             point[target.index] = float(value)
-            _put(tree, target.leaves[0], {"value": point, "source": source})
+            set_leaf(tree, target.leaves[0], {"value": point, "source": source})
         else:
             for leaf, base in zip(target.leaves, target.base, strict=True):
-                _put(tree, leaf, {"value": base * float(value), "source": source})
+                set_leaf(tree, leaf, {"value": base * float(value), "source": source})
     return tree
 
 

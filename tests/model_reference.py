@@ -1,6 +1,6 @@
 """Write tests/data/model_reference.npz: the model's numbers that tests/test_fast_model.py keeps.
 
-Run from the project root (``python tests/data/make_model_reference.py``). The
+Run from the project root (``python tests/model_reference.py``). The
 stored file was written by the model code before its evaluation was moved into
 compiled batch helpers (the code whose A matrices the workflow baselines hold);
 rerunning this script with later code writes that code's numbers instead, so
@@ -30,7 +30,8 @@ from mozzi.dynamics import build_model, evaluate
 from mozzi.linearise import jacobians_complex_step
 from mozzi.trim import trim, trim_sweep
 
-ROOT = Path(__file__).resolve().parents[2]
+ROOT = Path(__file__).resolve().parents[1]
+REFERENCE = ROOT / "tests" / "data" / "model_reference.npz"
 COLD_SPEEDS = np.array([5.0, 12.3, 30.0, 50.0])
 SWEEP = np.round(np.arange(5.0, 50.0 + 1e-9, 0.1), 10)
 SWEEP_EVERY = 10
@@ -93,7 +94,7 @@ def main() -> None:
                     for op in points
                 ]
             )
-    np.savez_compressed(Path(__file__).with_name("model_reference.npz"), **out)
+    np.savez_compressed(REFERENCE, **out)
 
 
 if __name__ == "__main__":
